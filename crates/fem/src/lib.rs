@@ -1,1 +1,18 @@
-pub fn placeholder_build_check() {}
+//! lce-fem: corotational shell finite elements for light-actuated liquid-crystal-elastomer
+//! sheets. See docs/theory.md for the equations; each is implemented in exactly one function.
+
+// Index loops mirror the equations (sums over nodes and components) in numerical kernels.
+#![allow(clippy::needless_range_loop)]
+
+pub mod assembly;
+pub mod corotational;
+pub mod element;
+pub mod error;
+pub mod linear;
+pub mod mesh;
+pub mod model;
+pub mod rotation;
+pub mod section;
+pub mod solver;
+
+pub use error::FemError;

@@ -1,0 +1,235 @@
+//! Parallel assembly of the internal force and the consistent tangent into a sparsity pattern
+//! computed once per model. Element responses are computed in parallel (rayon) and gathered
+//! per matrix entry in element order, so the result is bitwise identical for any thread count.
+
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
+use nalgebra::{Matrix3, Vector3};
+use rayon::prelude::*;
+
+use crate::corotational::{Mat18, Vec18};
+use crate::model::{ShellModel, ShellState, NODE_DOFS};
+
+/// Sparsity pattern over the free equations and the gather maps of element contributions.
+pub struct Assembler {
+    symbolic: SymbolicSparseColMat<usize>,
+    values: Vec<f64>,
+    /// CSC entry k gathers element-matrix entries k_src[k_ptr[k]..k_ptr[k+1]]
+    /// (flat index element*324 + b*18 + a: column-major element matrices).
+    k_ptr: Vec<usize>,
+    k_src: Vec<u32>,
+    /// equation i gathers element-force entries f_src[f_ptr[i]..f_ptr[i+1]] (element*18 + a).
+    f_ptr: Vec<usize>,
+    f_src: Vec<u32>,
+    elem_k: Vec<Mat18>,
+    elem_f: Vec<Vec18>,
+    elem_energy: Vec<f64>,
+}
+
+/// What one evaluation returns (the tangent stays inside the assembler).
+#[derive(Debug, Clone)]
+pub struct Evaluation {
+    /// Residual r = f_int - λ f_ext over the equations.
+    pub residual: Vec<f64>,
+    /// Total strain energy (including the eigenstrain constant).
+    pub energy: f64,
+}
+
+impl Assembler {
+    pub fn new(model: &ShellModel) -> Self {
+        let n = model.n_equations;
+        let nn = model.mesh.n_nodes();
+        // node adjacency
+        let mut adj: Vec<Vec<usize>> = vec![Vec::new(); nn];
+        for el in &model.elements {
+            for &a in &el.nodes {
+                for &b in &el.nodes {
+                    adj[a].push(b);
+                }
+            }
+        }
+        for a in adj.iter_mut() {
+            a.sort_unstable();
+            a.dedup();
+        }
+        let mut col_ptr = vec![0usize; n + 1];
+        let mut row_idx = Vec::new();
+        for node in 0..nn {
+            for c in 0..NODE_DOFS {
+                let Some(col) = model.equation[NODE_DOFS * node + c] else {
+                    continue;
+                };
+                for &m in &adj[node] {
+                    for r in 0..NODE_DOFS {
+                        if let Some(row) = model.equation[NODE_DOFS * m + r] {
+                            row_idx.push(row);
+                        }
+                    }
+                }
+                col_ptr[col + 1] = row_idx.len();
+            }
+        }
+        // columns are numbered in node order, so col_ptr is filled in order
+        let nnz = row_idx.len();
+        let find = |col: usize, row: usize| -> usize {
+            let s = &row_idx[col_ptr[col]..col_ptr[col + 1]];
+            col_ptr[col] + s.binary_search(&row).expect("entry in pattern")
+        };
+        let mut k_pairs: Vec<(usize, u32)> = Vec::with_capacity(model.elements.len() * 324);
+        let mut f_pairs: Vec<(usize, u32)> = Vec::with_capacity(model.elements.len() * 18);
+        for (e, el) in model.elements.iter().enumerate() {
+            let eq: Vec<Option<usize>> = (0..18)
+                .map(|a| model.equation[NODE_DOFS * el.nodes[a / 6] + a % 6])
+                .collect();
+            for a in 0..18 {
+                let Some(row) = eq[a] else { continue };
+                f_pairs.push((row, (e * 18 + a) as u32));
+                for b in 0..18 {
+                    if let Some(col) = eq[b] {
+                        k_pairs.push((find(col, row), (e * 324 + b * 18 + a) as u32));
+                    }
+                }
+            }
+        }
+        let (k_ptr, k_src) = bucket(nnz, &k_pairs);
+        let (f_ptr, f_src) = bucket(n, &f_pairs);
+        let symbolic = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
+        let ne = model.elements.len();
+        Assembler {
+            symbolic,
+            values: vec![0.0; nnz],
+            k_ptr,
+            k_src,
+            f_ptr,
+            f_src,
+            elem_k: vec![Mat18::zeros(); ne],
+            elem_f: vec![Vec18::zeros(); ne],
+            elem_energy: vec![0.0; ne],
+        }
+    }
+
+    pub fn n_equations(&self) -> usize {
+        self.f_ptr.len() - 1
+    }
+
+    pub fn nnz(&self) -> usize {
+        self.values.len()
+    }
+
+    /// Evaluate residual (and tangent if asked) at `state` with element actuation scales
+    /// `scales` (load factor × illumination) and external load factor `load_factor`.
+    pub fn evaluate(
+        &mut self,
+        model: &ShellModel,
+        state: &ShellState,
+        scales: &[f64],
+        load_factor: f64,
+        want_tangent: bool,
+    ) -> Evaluation {
+        self.elem_f
+            .par_iter_mut()
+            .zip(self.elem_k.par_iter_mut())
+            .zip(self.elem_energy.par_iter_mut())
+            .enumerate()
+            .for_each(|(e, ((f, k), u))| {
+                let el = &model.elements[e];
+                let (x, r) = gather_nodes(state, &el.nodes);
+                let resp = el.response(&x, &r, scales[e], want_tangent);
+                *f = resp.force;
+                *u = resp.energy;
+                if let Some(t) = resp.tangent {
+                    *k = t;
+                }
+            });
+        let ef = &self.elem_f;
+        let f_ptr = &self.f_ptr;
+        let f_src = &self.f_src;
+        let mut residual = vec![0.0; self.n_equations()];
+        residual.par_iter_mut().enumerate().for_each(|(i, ri)| {
+            let mut s = 0.0;
+            for &src in &f_src[f_ptr[i]..f_ptr[i + 1]] {
+                let src = src as usize;
+                s += ef[src / 18][src % 18];
+            }
+            *ri = s;
+        });
+        for (dof, eq) in model.equation.iter().enumerate() {
+            if let Some(eq) = eq {
+                residual[*eq] -= load_factor * model.external[dof];
+            }
+        }
+        if want_tangent {
+            let ek = &self.elem_k;
+            let k_ptr = &self.k_ptr;
+            let k_src = &self.k_src;
+            self.values.par_iter_mut().enumerate().for_each(|(k, v)| {
+                let mut s = 0.0;
+                for &src in &k_src[k_ptr[k]..k_ptr[k + 1]] {
+                    let src = src as usize;
+                    s += ek[src / 324].as_slice()[src % 324];
+                }
+                *v = s;
+            });
+        }
+        Evaluation {
+            residual,
+            energy: self.elem_energy.iter().sum(),
+        }
+    }
+
+    /// Assembled tangent of the last evaluation with `want_tangent`.
+    pub fn tangent(&self) -> SparseColMatRef<'_, usize, f64> {
+        SparseColMatRef::new(self.symbolic.as_ref(), &self.values)
+    }
+
+    /// Element energies of the last evaluation.
+    pub fn element_energies(&self) -> &[f64] {
+        &self.elem_energy
+    }
+
+    /// Scatter an element vector (18, global components) into an equation vector.
+    pub fn scatter_element(model: &ShellModel, e: usize, v: &Vec18, out: &mut [f64]) {
+        let el = &model.elements[e];
+        for a in 0..18 {
+            if let Some(eq) = model.equation[NODE_DOFS * el.nodes[a / 6] + a % 6] {
+                out[eq] += v[a];
+            }
+        }
+    }
+}
+
+/// Node positions and rotations of an element.
+pub fn gather_nodes(
+    state: &ShellState,
+    nodes: &[usize; 3],
+) -> ([Vector3<f64>; 3], [Matrix3<f64>; 3]) {
+    (
+        [
+            state.positions[nodes[0]],
+            state.positions[nodes[1]],
+            state.positions[nodes[2]],
+        ],
+        [
+            state.rotations[nodes[0]],
+            state.rotations[nodes[1]],
+            state.rotations[nodes[2]],
+        ],
+    )
+}
+
+/// Counting sort of (bucket, source) pairs, stable in the source order.
+fn bucket(n: usize, pairs: &[(usize, u32)]) -> (Vec<usize>, Vec<u32>) {
+    let mut ptr = vec![0usize; n + 1];
+    for &(b, _) in pairs {
+        ptr[b + 1] += 1;
+    }
+    for i in 0..n {
+        ptr[i + 1] += ptr[i];
+    }
+    let mut next = ptr.clone();
+    let mut src = vec![0u32; pairs.len()];
+    for &(b, s) in pairs {
+        src[next[b]] = s;
+        next[b] += 1;
+    }
+    (ptr, src)
+}

@@ -1,0 +1,255 @@
+//! The shell model: mesh, section, supports, loads and the corotational elements built from
+//! them; the configuration state and its update.
+
+use nalgebra::{Matrix3, Vector3};
+
+use crate::corotational::{CorotationalTriangle, Mat18, Vec18};
+use crate::element::LocalShellTriangle;
+use crate::error::FemError;
+use crate::mesh::Mesh;
+use crate::rotation::exp_so3;
+use crate::section::{Actuation, Material};
+
+/// Degrees of freedom per node: ux, uy, uz, θx, θy, θz (global axes).
+pub const NODE_DOFS: usize = 6;
+
+/// How a set of nodes is supported.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SupportKind {
+    /// All six DOFs fixed.
+    Clamped,
+    /// Translations fixed, rotations free.
+    Pinned,
+    /// Nothing fixed.
+    Free,
+    /// Symmetry plane with the given normal axis (0 = x, 1 = y, 2 = z): the normal
+    /// translation and the rotations about the two in-plane axes are fixed.
+    Symmetric { normal: usize },
+}
+
+impl SupportKind {
+    /// Fixed local DOF flags of a node with this support.
+    pub fn fixed_dofs(&self) -> [bool; NODE_DOFS] {
+        match *self {
+            SupportKind::Clamped => [true; 6],
+            SupportKind::Pinned => [true, true, true, false, false, false],
+            SupportKind::Free => [false; 6],
+            SupportKind::Symmetric { normal } => {
+                let mut f = [false; 6];
+                f[normal] = true;
+                for a in 0..3 {
+                    if a != normal {
+                        f[3 + a] = true;
+                    }
+                }
+                f
+            }
+        }
+    }
+}
+
+/// A support on a set of nodes.
+#[derive(Debug, Clone)]
+pub struct Support {
+    pub nodes: Vec<usize>,
+    pub kind: SupportKind,
+}
+
+/// A nodal load at load factor 1 (force and moment, global components).
+#[derive(Debug, Clone, Copy)]
+pub struct NodalLoad {
+    pub node: usize,
+    pub force: Vector3<f64>,
+    pub moment: Vector3<f64>,
+}
+
+/// Spread a total force and moment over an edge (node list ordered along the edge) by
+/// tributary length: each segment gives half of its share to each end node.
+pub fn edge_loads(
+    mesh: &Mesh,
+    edge: &[usize],
+    force: Vector3<f64>,
+    moment: Vector3<f64>,
+) -> Vec<NodalLoad> {
+    let p = |n: usize| Vector3::from(mesh.nodes[n]);
+    let seg: Vec<f64> = edge
+        .windows(2)
+        .map(|w| (p(w[1]) - p(w[0])).norm())
+        .collect();
+    let total: f64 = seg.iter().sum();
+    let mut w = vec![0.0; edge.len()];
+    for (k, l) in seg.iter().enumerate() {
+        w[k] += 0.5 * l / total;
+        w[k + 1] += 0.5 * l / total;
+    }
+    edge.iter()
+        .zip(w)
+        .map(|(&node, wi)| NodalLoad {
+            node,
+            force: force * wi,
+            moment: moment * wi,
+        })
+        .collect()
+}
+
+/// Everything that defines the structural problem, with the elements built once.
+#[derive(Debug, Clone)]
+pub struct ShellModel {
+    pub mesh: Mesh,
+    pub thickness: f64,
+    pub material: Material,
+    pub actuation: Actuation,
+    /// In-plane director angle from the x axis (radians), in the reference configuration.
+    pub director: f64,
+    pub elements: Vec<CorotationalTriangle>,
+    /// Equation number of each global DOF (None: fixed).
+    pub equation: Vec<Option<usize>>,
+    pub n_equations: usize,
+    /// External load vector at load factor 1 over all global DOFs.
+    pub external: Vec<f64>,
+}
+
+impl ShellModel {
+    pub fn new(
+        mesh: Mesh,
+        thickness: f64,
+        material: Material,
+        actuation: Actuation,
+        director_deg: f64,
+        supports: &[Support],
+        loads: &[NodalLoad],
+    ) -> Result<Self, FemError> {
+        if !(thickness > 0.0 && thickness.is_finite()) {
+            return Err(FemError::InvalidModel(format!(
+                "thickness must be > 0 (got {thickness})"
+            )));
+        }
+        let director = director_deg.to_radians();
+        let c = material.plane_stress();
+        let a = c * thickness;
+        let d = c * (thickness.powi(3) / 12.0);
+        let g_h = material.shear_modulus() * thickness;
+        let n_global = Vector3::new(director.cos(), director.sin(), 0.0);
+        let mut elements = Vec::with_capacity(mesh.triangles.len());
+        for (t, tri) in mesh.triangles.iter().enumerate() {
+            let xw = [
+                Vector3::from(mesh.nodes[tri[0]]),
+                Vector3::from(mesh.nodes[tri[1]]),
+                Vector3::from(mesh.nodes[tri[2]]),
+            ];
+            let mut el = CorotationalTriangle::new(*tri, &xw, Mat18::zeros(), Vec18::zeros(), 0.0);
+            let xy = el.local_reference_xy();
+            let local =
+                LocalShellTriangle::new(xy, &a, &d, g_h).map_err(|e| FemError::BadElement {
+                    element: t,
+                    reason: e.to_string(),
+                })?;
+            // director projected on the element plane, in element axes
+            let nl = el.frame0.transpose() * n_global;
+            let norm = (nl[0] * nl[0] + nl[1] * nl[1]).sqrt();
+            let dir = if norm > 1e-12 {
+                [nl[0] / norm, nl[1] / norm]
+            } else {
+                [1.0, 0.0]
+            };
+            let res = actuation.resultants(&material, thickness, dir);
+            let eigen_force =
+                local.membrane_eigen * res.membrane + local.bending_eigen * res.bending;
+            el.stiffness = local.stiffness;
+            el.eigen_force = eigen_force;
+            el.eigen_energy = res.energy_density * local.area;
+            elements.push(el);
+        }
+        let n_dofs = NODE_DOFS * mesh.n_nodes();
+        let mut fixed = vec![false; n_dofs];
+        for s in supports {
+            let f = s.kind.fixed_dofs();
+            for &n in &s.nodes {
+                for k in 0..NODE_DOFS {
+                    fixed[NODE_DOFS * n + k] |= f[k];
+                }
+            }
+        }
+        let mut equation = vec![None; n_dofs];
+        let mut n_equations = 0;
+        for (dof, eq) in equation.iter_mut().enumerate() {
+            if !fixed[dof] {
+                *eq = Some(n_equations);
+                n_equations += 1;
+            }
+        }
+        let mut external = vec![0.0; n_dofs];
+        for l in loads {
+            for k in 0..3 {
+                external[NODE_DOFS * l.node + k] += l.force[k];
+                external[NODE_DOFS * l.node + 3 + k] += l.moment[k];
+            }
+        }
+        Ok(ShellModel {
+            mesh,
+            thickness,
+            material,
+            actuation,
+            director,
+            elements,
+            equation,
+            n_equations,
+            external,
+        })
+    }
+
+    pub fn n_cells(&self) -> usize {
+        self.mesh.n_cells()
+    }
+
+    /// Actuation scale s of each element: load factor × illumination of its cell.
+    pub fn element_scales(&self, illumination: &[f64], load_factor: f64) -> Vec<f64> {
+        self.mesh
+            .triangle_cell
+            .iter()
+            .map(|&c| load_factor * illumination[c])
+            .collect()
+    }
+}
+
+/// A configuration: node positions and nodal rotation tensors (from the reference).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShellState {
+    pub positions: Vec<Vector3<f64>>,
+    pub rotations: Vec<Matrix3<f64>>,
+}
+
+impl ShellState {
+    /// The undeformed reference configuration.
+    pub fn reference(mesh: &Mesh) -> Self {
+        ShellState {
+            positions: mesh.nodes.iter().map(|p| Vector3::from(*p)).collect(),
+            rotations: vec![Matrix3::identity(); mesh.n_nodes()],
+        }
+    }
+
+    /// Apply an increment over the equations: x ← x + α Δu, R ← exp(α Δθ) R (spatial spin).
+    pub fn apply_increment(&mut self, model: &ShellModel, delta: &[f64], alpha: f64) {
+        for n in 0..self.positions.len() {
+            let mut du = Vector3::zeros();
+            let mut dth = Vector3::zeros();
+            for k in 0..3 {
+                if let Some(eq) = model.equation[NODE_DOFS * n + k] {
+                    du[k] = alpha * delta[eq];
+                }
+                if let Some(eq) = model.equation[NODE_DOFS * n + 3 + k] {
+                    dth[k] = alpha * delta[eq];
+                }
+            }
+            self.positions[n] += du;
+            if dth != Vector3::zeros() {
+                self.rotations[n] = exp_so3(&dth) * self.rotations[n];
+            }
+        }
+    }
+
+    /// Displacement of node n from the reference.
+    pub fn displacement(&self, mesh: &Mesh, n: usize) -> Vector3<f64> {
+        self.positions[n] - Vector3::from(mesh.nodes[n])
+    }
+}

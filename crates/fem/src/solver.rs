@@ -1,0 +1,390 @@
+//! Newton–Raphson equilibrium with actuation/load increments, backtracking line search and
+//! automatic step cutting and growth (docs/theory.md §6).
+
+use std::time::{Duration, Instant};
+
+use crate::assembly::Assembler;
+use crate::error::FemError;
+use crate::linear::LinearSolver;
+use crate::model::{ShellModel, ShellState};
+
+/// Newton settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NewtonSettings {
+    /// Number of equal load increments to start with.
+    pub load_steps: usize,
+    /// Relative residual tolerance: |r| ≤ tol · |f_ref(λ)|.
+    pub tolerance: f64,
+    /// Newton iterations allowed per increment before it is cut.
+    pub max_iterations: usize,
+    /// Retry a failed increment with a line search before cutting it. Plain Newton is
+    /// tried first: for bending-dominated shells the full step, although it overshoots in
+    /// energy, lands in the quadratic basin sooner than a damped one.
+    pub line_search: bool,
+    /// Smallest increment, as a fraction of the full load, before giving up.
+    pub min_step: f64,
+}
+
+impl Default for NewtonSettings {
+    fn default() -> Self {
+        NewtonSettings {
+            load_steps: 10,
+            tolerance: 1e-8,
+            max_iterations: 25,
+            line_search: true,
+            min_step: 1e-4,
+        }
+    }
+}
+
+/// One accepted or rejected increment, for logs.
+#[derive(Debug, Clone)]
+pub struct StepLog {
+    pub load_factor: f64,
+    pub increment: f64,
+    pub converged: bool,
+    /// Residual norms |r_k| of the Newton iterations of this increment.
+    pub residuals: Vec<f64>,
+    pub reference: f64,
+}
+
+/// How an equilibrium solve ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SolveStatus {
+    Converged,
+    /// The increment could not be cut further; the state is the last converged one.
+    Failed {
+        last_load_factor: f64,
+        reason: String,
+    },
+}
+
+/// Result of an equilibrium solve.
+#[derive(Debug, Clone)]
+pub struct Equilibrium {
+    pub state: ShellState,
+    pub load_factor: f64,
+    pub status: SolveStatus,
+    pub load_steps: usize,
+    pub iterations: usize,
+    pub final_residual: f64,
+    pub energy: f64,
+    pub time_assembly: Duration,
+}
+
+/// Residual norm.
+fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+/// The Newton driver owns the assembler and the factorisation so both are reused.
+pub struct Newton {
+    pub assembler: Assembler,
+    pub linear: LinearSolver,
+    pub settings: NewtonSettings,
+    pub time_assembly: Duration,
+}
+
+impl Newton {
+    pub fn new(model: &ShellModel, settings: NewtonSettings) -> Self {
+        Newton {
+            assembler: Assembler::new(model),
+            linear: LinearSolver::new(),
+            settings,
+            time_assembly: Duration::ZERO,
+        }
+    }
+
+    /// Reference force at load factor 1: |f*| + |f_ext|, f* the eigen forces of the
+    /// illumination assembled at the reference state.
+    pub fn reference_force(&mut self, model: &ShellModel, illumination: &[f64]) -> f64 {
+        let reference = ShellState::reference(&model.mesh);
+        let scales = model.element_scales(illumination, 1.0);
+        let t = Instant::now();
+        let ev = self
+            .assembler
+            .evaluate(model, &reference, &scales, 0.0, false);
+        self.time_assembly += t.elapsed();
+        let ext: f64 = model
+            .equation
+            .iter()
+            .zip(&model.external)
+            .filter(|(e, _)| e.is_some())
+            .map(|(_, f)| f * f)
+            .sum::<f64>()
+            .sqrt();
+        norm(&ev.residual) + ext
+    }
+
+    /// Solve for equilibrium at full load with illumination levels per cell, from `start`
+    /// (the reference state if None). With a start state, the full load is tried first in
+    /// one increment and load stepping from the reference is the fallback.
+    pub fn solve(
+        &mut self,
+        model: &ShellModel,
+        illumination: &[f64],
+        start: Option<&ShellState>,
+        log: &mut dyn FnMut(&StepLog),
+    ) -> Result<Equilibrium, FemError> {
+        if illumination.len() != model.n_cells() {
+            return Err(FemError::IlluminationLength {
+                expected: model.n_cells(),
+                got: illumination.len(),
+            });
+        }
+        let f_ref = self.reference_force(model, illumination).max(1e-300);
+        self.time_assembly = Duration::ZERO;
+        if let Some(s0) = start {
+            let mut state = s0.clone();
+            let (ok, residuals) =
+                self.newton_at(model, illumination, &mut state, 1.0, f_ref, None, false)?;
+            log(&StepLog {
+                load_factor: 1.0,
+                increment: 1.0,
+                converged: ok,
+                residuals: residuals.clone(),
+                reference: f_ref,
+            });
+            if ok {
+                let energy = self.assembler.element_energies().iter().sum();
+                return Ok(Equilibrium {
+                    state,
+                    load_factor: 1.0,
+                    status: SolveStatus::Converged,
+                    load_steps: 1,
+                    iterations: residuals.len(),
+                    final_residual: *residuals.last().unwrap_or(&0.0),
+                    energy,
+                    time_assembly: self.time_assembly,
+                });
+            }
+        }
+        self.load_stepping(model, illumination, f_ref, log)
+    }
+
+    fn load_stepping(
+        &mut self,
+        model: &ShellModel,
+        illumination: &[f64],
+        f_ref: f64,
+        log: &mut dyn FnMut(&StepLog),
+    ) -> Result<Equilibrium, FemError> {
+        let s = self.settings;
+        let base = 1.0 / s.load_steps.max(1) as f64;
+        let mut state = ShellState::reference(&model.mesh);
+        let mut lambda = 0.0;
+        let mut dl = base;
+        let mut steps = 0;
+        let mut iterations = 0;
+        let mut final_residual = 0.0;
+        let mut energy = 0.0;
+        let mut searching = false;
+        while lambda < 1.0 - 1e-14 {
+            let target = (lambda + dl).min(1.0);
+            let mut trial = state.clone();
+            let (ok, residuals) = self.newton_at(
+                model,
+                illumination,
+                &mut trial,
+                target,
+                f_ref,
+                Some(lambda),
+                searching,
+            )?;
+            iterations += residuals.len();
+            log(&StepLog {
+                load_factor: target,
+                increment: target - lambda,
+                converged: ok,
+                residuals: residuals.clone(),
+                reference: f_ref * target,
+            });
+            if ok {
+                state = trial;
+                lambda = target;
+                steps += 1;
+                final_residual = *residuals.last().unwrap_or(&0.0);
+                energy = self.assembler.element_energies().iter().sum();
+                searching = false;
+                if residuals.len() <= 6 {
+                    dl = (dl * 1.5).min(2.0 * base);
+                }
+            } else if s.line_search && !searching {
+                // retry the same increment with the line search before cutting it
+                searching = true;
+            } else {
+                searching = false;
+                dl *= 0.5;
+                if dl < s.min_step {
+                    return Ok(Equilibrium {
+                        state,
+                        load_factor: lambda,
+                        status: SolveStatus::Failed {
+                            last_load_factor: lambda,
+                            reason: format!(
+                                "Newton did not converge at load factor {target:.6} and the increment fell below min_step = {}",
+                                s.min_step
+                            ),
+                        },
+                        load_steps: steps,
+                        iterations,
+                        final_residual,
+                        energy,
+                        time_assembly: self.time_assembly,
+                    });
+                }
+            }
+        }
+        Ok(Equilibrium {
+            state,
+            load_factor: 1.0,
+            status: SolveStatus::Converged,
+            load_steps: steps,
+            iterations,
+            final_residual,
+            energy,
+            time_assembly: self.time_assembly,
+        })
+    }
+
+    /// Newton iterations at fixed load factor `lambda`; the state is updated in place.
+    /// Returns whether it converged and the residual norms per iteration. On convergence the
+    /// last factorisation is that of the converged state (for adjoint solves).
+    ///
+    /// `predictor_lambda`: the load factor at which `state` is in equilibrium. The first
+    /// iteration then uses the tangent there (an Euler predictor): the tangent at the new
+    /// load factor would carry the geometric stiffness of the not yet relaxed eigenstress
+    /// (a strip whose contraction is still prevented is in tension), which wrecks the step.
+    #[allow(clippy::too_many_arguments)]
+    pub fn newton_at(
+        &mut self,
+        model: &ShellModel,
+        illumination: &[f64],
+        state: &mut ShellState,
+        lambda: f64,
+        f_ref: f64,
+        predictor_lambda: Option<f64>,
+        use_line_search: bool,
+    ) -> Result<(bool, Vec<f64>), FemError> {
+        let s = self.settings;
+        let scales = model.element_scales(illumination, lambda);
+        let reference = (f_ref * lambda).max(1e-300);
+        let mut residuals = Vec::new();
+        let mut energy0 = None;
+        let mut last_energy = f64::INFINITY;
+        for it in 0..=s.max_iterations {
+            let t = Instant::now();
+            let ev = match predictor_lambda {
+                Some(l0) if it == 0 => {
+                    let s0 = model.element_scales(illumination, l0);
+                    self.assembler.evaluate(model, state, &s0, l0, true);
+                    self.assembler
+                        .evaluate(model, state, &scales, lambda, false)
+                }
+                _ => self.assembler.evaluate(model, state, &scales, lambda, true),
+            };
+            self.time_assembly += t.elapsed();
+            let rn = norm(&ev.residual);
+            residuals.push(rn);
+            if !rn.is_finite() {
+                return Ok((false, residuals));
+            }
+            self.linear.factorize(self.assembler.tangent())?;
+            let energy_ok = last_energy <= s.tolerance * energy0.unwrap_or(f64::INFINITY);
+            let fresh_tangent = it > 0 || predictor_lambda.is_none();
+            if rn <= s.tolerance * reference && fresh_tangent && (it == 0 || energy_ok) {
+                return Ok((true, residuals));
+            }
+            if it == s.max_iterations || rn > 1e6 * residuals[0].max(reference) {
+                return Ok((false, residuals));
+            }
+            let mut delta: Vec<f64> = ev.residual.iter().map(|r| -r).collect();
+            match self.linear.solve(&mut delta) {
+                Ok(()) => {}
+                Err(FemError::Singular) if it == 0 && lambda <= 1.0 => {
+                    return Err(FemError::Singular)
+                }
+                Err(e) => return Err(e),
+            }
+            let e = delta
+                .iter()
+                .zip(&ev.residual)
+                .map(|(d, r)| d * r)
+                .sum::<f64>()
+                .abs();
+            energy0.get_or_insert(e);
+            last_energy = e;
+            // rigid-body mode: a huge correction means the model is not supported
+            let dmax = delta.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            if dmax > 1e8 * model.mesh.element_size.max(1.0) {
+                return Err(FemError::Singular);
+            }
+            let mut trial = state.clone();
+            trial.apply_increment(model, &delta, 1.0);
+            if use_line_search {
+                trial = self.line_search(model, state, &delta, &ev.residual, &scales, lambda);
+            }
+            *state = trial;
+        }
+        Ok((false, residuals))
+    }
+
+    /// Line search on the directional residual s(α) = Δ·r(u + αΔ) (Crisfield 1991, §9.3):
+    /// the full step is kept when |s(1)| ≤ 0.8 |s(0)|; otherwise α is found by secant
+    /// (regula falsi) steps on s, kept within [0.1, 1], at most three trials.
+    fn line_search(
+        &mut self,
+        model: &ShellModel,
+        state: &ShellState,
+        delta: &[f64],
+        r0: &[f64],
+        scales: &[f64],
+        lambda: f64,
+    ) -> ShellState {
+        let dot = |r: &[f64]| delta.iter().zip(r).map(|(d, r)| d * r).sum::<f64>();
+        let s0 = dot(r0);
+        let (mut a_lo, mut s_lo) = (0.0, s0);
+        let mut alpha = 1.0;
+        let mut best = (f64::INFINITY, 1.0);
+        for _ in 0..4 {
+            let mut trial = state.clone();
+            trial.apply_increment(model, delta, alpha);
+            let t = Instant::now();
+            let r = self
+                .assembler
+                .evaluate(model, &trial, scales, lambda, false)
+                .residual;
+            self.time_assembly += t.elapsed();
+            let sa = dot(&r);
+            if !sa.is_finite() {
+                alpha *= 0.5;
+                continue;
+            }
+            if sa.abs() < best.0 {
+                best = (sa.abs(), alpha);
+            }
+            if sa.abs() <= 0.8 * s0.abs() {
+                return trial;
+            }
+            // secant between the bracket point and the trial
+            let next = if (sa > 0.0) == (s_lo > 0.0) {
+                // no sign change yet: extrapolate/interpolate from the origin
+                alpha * s0 / (s0 - sa)
+            } else {
+                a_lo + (alpha - a_lo) * s_lo / (s_lo - sa)
+            };
+            if (sa > 0.0) == (s_lo > 0.0) {
+                a_lo = alpha;
+                s_lo = sa;
+            }
+            alpha = if next.is_finite() {
+                next.clamp(0.1, 1.0)
+            } else {
+                0.5 * alpha
+            };
+        }
+        let mut trial = state.clone();
+        trial.apply_increment(model, delta, best.1);
+        trial
+    }
+}
