@@ -32,6 +32,9 @@ pub struct Evaluation {
     pub residual: Vec<f64>,
     /// Total strain energy (including the eigenstrain constant).
     pub energy: f64,
+    /// √(Σ_e |f_e|²) of the element internal forces: the scale of the round-off in the
+    /// assembled residual, used as a floor of the convergence reference.
+    pub element_force_norm: f64,
 }
 
 impl Assembler {
@@ -173,6 +176,12 @@ impl Assembler {
         Evaluation {
             residual,
             energy: self.elem_energy.iter().sum(),
+            element_force_norm: self
+                .elem_f
+                .iter()
+                .map(|f| f.norm_squared())
+                .sum::<f64>()
+                .sqrt(),
         }
     }
 

@@ -13,7 +13,7 @@ use crate::model::{ShellModel, ShellState};
 pub struct NewtonSettings {
     /// Number of equal load increments to start with.
     pub load_steps: usize,
-    /// Relative residual tolerance: |r| ≤ tol · |f_ref(λ)|.
+    /// Relative residual tolerance: |r| ≤ tol · max(λ|f_ref|, √Σ|f_e|²).
     pub tolerance: f64,
     /// Newton iterations allowed per increment before it is cut.
     pub max_iterations: usize,
@@ -83,15 +83,30 @@ pub struct Newton {
     pub linear: LinearSolver,
     pub settings: NewtonSettings,
     pub time_assembly: Duration,
+    /// Residual norm below which round-off dominates: 4 ε |X|max √(Σ_e |K̄_e|²).
+    pub noise_floor: f64,
 }
 
 impl Newton {
     pub fn new(model: &ShellModel, settings: NewtonSettings) -> Self {
+        let xmax = model
+            .mesh
+            .nodes
+            .iter()
+            .map(|p| p.iter().fold(0.0f64, |m, v| m.max(v.abs())))
+            .fold(0.0f64, f64::max);
+        let kscale = model
+            .elements
+            .iter()
+            .map(|e| e.stiffness.norm_squared())
+            .sum::<f64>()
+            .sqrt();
         Newton {
             assembler: Assembler::new(model),
             linear: LinearSolver::new(),
             settings,
             time_assembly: Duration::ZERO,
+            noise_floor: 4.0 * f64::EPSILON * xmax.max(model.mesh.element_size) * kscale,
         }
     }
 
@@ -292,7 +307,11 @@ impl Newton {
             self.linear.factorize(self.assembler.tangent())?;
             let energy_ok = last_energy <= s.tolerance * energy0.unwrap_or(f64::INFINITY);
             let fresh_tangent = it > 0 || predictor_lambda.is_none();
-            if rn <= s.tolerance * reference && fresh_tangent && (it == 0 || energy_ok) {
+            // reference: the applied load, floored by the element force scale so that the
+            // tolerance never asks for less than the round-off of the assembly
+            let reference = reference.max(ev.element_force_norm);
+            let small = rn <= s.tolerance * reference || rn <= self.noise_floor;
+            if small && fresh_tangent && (it == 0 || energy_ok || rn <= self.noise_floor) {
                 return Ok((true, residuals));
             }
             if it == s.max_iterations || rn > 1e6 * residuals[0].max(reference) {

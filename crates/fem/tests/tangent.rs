@@ -88,3 +88,72 @@ fn assembled_tangent_matches_central_differences() {
     eprintln!("max |K - K_fd| / max |K| = {rel:e}");
     assert!(rel < 1e-6, "{rel:e}");
 }
+
+#[test]
+fn newton_converges_quadratically_near_the_solution() {
+    use lce_fem::solver::{Newton, NewtonSettings};
+    let model = model(16, 2);
+    let illum = vec![1.0; model.n_cells()];
+    let mut newton = Newton::new(
+        &model,
+        NewtonSettings {
+            load_steps: 4,
+            tolerance: 1e-14,
+            max_iterations: 40,
+            ..Default::default()
+        },
+    );
+    let mut last = Vec::new();
+    let eq = newton
+        .solve(&model, &illum, None, &mut |s| {
+            if s.converged {
+                last = s.residuals.clone();
+            }
+        })
+        .unwrap();
+    assert_eq!(eq.status, lce_fem::solver::SolveStatus::Converged);
+    // orders p_k = log(r_{k+1}/r_k) / log(r_k/r_{k-1}) over the iterations whose residuals
+    // are well above round-off (1e-11 of the first) and below 1e-2 of it (asymptotic range)
+    let r0 = last[0];
+    let rs: Vec<f64> = last.iter().copied().filter(|r| *r > 1e-11 * r0).collect();
+    let mut orders = Vec::new();
+    for w in rs.windows(3) {
+        if w[0] < 1e-2 * r0 {
+            orders.push((w[2] / w[1]).ln() / (w[1] / w[0]).ln());
+        }
+    }
+    eprintln!("residuals {last:?} orders {orders:?}");
+    assert!(
+        !orders.is_empty(),
+        "not enough iterations in the asymptotic range: {last:?}"
+    );
+    assert!(orders.iter().all(|p| *p >= 1.8), "orders {orders:?}");
+}
+
+#[test]
+fn assembly_is_bitwise_identical_for_one_and_two_threads() {
+    let model = model(12, 4);
+    let mut rng = rand::rngs::StdRng::seed_from_u64(5);
+    let state = deformed(&model, &mut rng);
+    let illum: Vec<f64> = (0..model.n_cells())
+        .map(|_| rng.random_range(0.0..1.0))
+        .collect();
+    let scales = model.element_scales(&illum, 1.0);
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let mut asm = Assembler::new(&model);
+            let ev = asm.evaluate(&model, &state, &scales, 1.0, true);
+            let k = asm.tangent();
+            (ev.residual, k.val().to_vec(), ev.energy)
+        })
+    };
+    let (r1, k1, e1) = run(1);
+    let (r2, k2, e2) = run(2);
+    assert!(r1.iter().zip(&r2).all(|(a, b)| a.to_bits() == b.to_bits()));
+    assert!(k1.iter().zip(&k2).all(|(a, b)| a.to_bits() == b.to_bits()));
+    assert_eq!(e1.to_bits(), e2.to_bits());
+}
