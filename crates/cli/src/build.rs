@@ -1,0 +1,195 @@
+//! From a validated design file to the FEM model: mesh, section, supports, loads, probes and
+//! the illumination levels.
+
+use std::path::Path;
+
+use lce_fem::mesh::{CellKind, Mesh};
+use lce_fem::model::{edge_loads, NodalLoad, ShellModel, Support as FemSupport, SupportKind as FemKind};
+use lce_fem::section::{Actuation, Material, PenetrationProfile};
+use nalgebra::Vector3;
+
+use crate::design::{read_pattern_csv, Design, DesignError, ElementKind, Geometry, Illumination, Load, Profile, SupportKind};
+
+/// A probe resolved to a node.
+#[derive(Debug, Clone)]
+pub struct ResolvedProbe {
+    pub name: String,
+    pub reference: [f64; 3],
+    pub node: usize,
+    pub distance: f64,
+    /// Set when the node is farther than half an element from the requested point.
+    pub warning: Option<String>,
+}
+
+/// The model and everything the commands need beside it.
+pub struct Built {
+    pub model: ShellModel,
+    pub probes: Vec<ResolvedProbe>,
+}
+
+pub fn mesh_of(design: &Design) -> Mesh {
+    let kind = match design.mesh.element {
+        ElementKind::Tri => CellKind::Tri,
+        ElementKind::Quad => CellKind::Quad,
+    };
+    match design.geometry {
+        Geometry::Rectangle { length, width, .. } => Mesh::rectangle(length, width, design.mesh.nx, design.mesh.ny, kind),
+        Geometry::Annulus {
+            inner_radius,
+            outer_radius,
+            angle_deg,
+            ..
+        } => Mesh::annulus(inner_radius, outer_radius, angle_deg, design.mesh.nx, design.mesh.ny, kind),
+    }
+}
+
+pub fn build(design: &Design) -> Result<Built, lce_fem::FemError> {
+    let mesh = mesh_of(design);
+    let edge_nodes = |e: crate::design::Edge| mesh.edges.get(e.as_str()).cloned().unwrap_or_default();
+    let mut supports = Vec::new();
+    for s in &design.supports {
+        let kind = match s.kind {
+            SupportKind::Clamped => FemKind::Clamped,
+            SupportKind::Pinned => FemKind::Pinned,
+            SupportKind::Free => FemKind::Free,
+            SupportKind::Symmetric => FemKind::Symmetric {
+                normal: s.normal.map(|a| a.index()).unwrap_or(2),
+            },
+        };
+        let nodes = match (s.edge, s.node) {
+            (Some(e), _) => edge_nodes(e),
+            (None, Some(p)) => mesh.nearest_node(p, None).map(|n| vec![n.node]).unwrap_or_default(),
+            (None, None) => Vec::new(),
+        };
+        supports.push(FemSupport { nodes, kind });
+    }
+    let mut loads: Vec<NodalLoad> = Vec::new();
+    for l in &design.loads {
+        match l {
+            Load::EdgeMoment { edge, moment } => {
+                loads.extend(edge_loads(&mesh, &edge_nodes(*edge), Vector3::zeros(), Vector3::from(*moment)))
+            }
+            Load::EdgeForce { edge, force } => {
+                loads.extend(edge_loads(&mesh, &edge_nodes(*edge), Vector3::from(*force), Vector3::zeros()))
+            }
+            Load::PointForce { at, force } => {
+                if let Some(n) = mesh.nearest_node(*at, None) {
+                    loads.push(NodalLoad {
+                        node: n.node,
+                        force: Vector3::from(*force),
+                        moment: Vector3::zeros(),
+                    });
+                }
+            }
+        }
+    }
+    let h = mesh.element_size;
+    let probes = design
+        .probes
+        .iter()
+        .map(|(name, p)| {
+            let at = p.point();
+            let edge = p.edge().map(|e| e.as_str());
+            let found = mesh.nearest_node(at, edge).expect("validated probe");
+            let warning = (found.distance > 0.5 * h).then(|| {
+                format!(
+                    "probe '{name}': nearest node is {:.3} away, more than half an element ({:.3})",
+                    found.distance,
+                    0.5 * h
+                )
+            });
+            ResolvedProbe {
+                name: name.clone(),
+                reference: mesh.nodes[found.node],
+                node: found.node,
+                distance: found.distance,
+                warning,
+            }
+        })
+        .collect();
+    let profile = match design.actuation.profile {
+        Profile::Exponential { penetration_depth } => PenetrationProfile::Exponential { penetration_depth },
+        Profile::Linear {} => PenetrationProfile::Linear,
+        Profile::Uniform {} => PenetrationProfile::Uniform,
+        Profile::Gradient {} => PenetrationProfile::Gradient,
+    };
+    let model = ShellModel::new(
+        mesh,
+        design.geometry.thickness(),
+        Material {
+            young: design.material.young,
+            poisson: design.material.poisson,
+        },
+        Actuation {
+            strain_parallel: design.actuation.strain_parallel,
+            strain_perpendicular: design.actuation.strain_perpendicular,
+            profile,
+        },
+        design.actuation.director_deg,
+        &supports,
+        &loads,
+    )?;
+    Ok(Built { model, probes })
+}
+
+/// Illumination level per design cell from the design (or an explicit pattern file).
+pub fn illumination(design: &Design, mesh: &Mesh, pattern: Option<&Path>) -> Result<Vec<f64>, DesignError> {
+    let n = mesh.n_cells();
+    if let Some(p) = pattern {
+        return read_pattern_csv(p, n);
+    }
+    match &design.illumination {
+        Illumination::Uniform { level } => Ok(vec![*level; n]),
+        Illumination::Rects { rects } => Ok(mesh
+            .cell_centroids()
+            .iter()
+            .map(|c| {
+                let inside = rects.iter().any(|r| c[0] >= r[0] && c[0] <= r[2] && c[1] >= r[1] && c[1] <= r[3]);
+                if inside {
+                    1.0
+                } else {
+                    0.0
+                }
+            })
+            .collect()),
+        Illumination::File { .. } => {
+            let p = design.illumination_file().expect("file illumination has a path");
+            read_pattern_csv(&p, n)
+        }
+        Illumination::Optimise {} => Err(DesignError::Invalid {
+            file: design.source.clone().unwrap_or_default(),
+            field: "illumination.kind".into(),
+            msg: "'optimise' has no fixed pattern to simulate: give one with --pattern pattern.csv, or use kind uniform, rects or file".into(),
+        }),
+    }
+}
+
+/// Pattern statistics of SPEC §4.
+pub struct PatternStats {
+    pub illuminated_fraction: f64,
+    pub center: [f64; 2],
+    pub non_discreteness: f64,
+}
+
+pub fn pattern_stats(mesh: &Mesh, level: &[f64]) -> PatternStats {
+    let areas = mesh.cell_areas();
+    let cent = mesh.cell_centroids();
+    let total: f64 = areas.iter().sum();
+    let lit: f64 = areas.iter().zip(level).map(|(a, l)| a * l).sum();
+    let mut c = [0.0; 2];
+    for ((a, l), p) in areas.iter().zip(level).zip(&cent) {
+        c[0] += a * l * p[0];
+        c[1] += a * l * p[1];
+    }
+    if lit > 0.0 {
+        c = [c[0] / lit, c[1] / lit];
+    } else {
+        c = [f64::NAN, f64::NAN];
+    }
+    let n = level.len().max(1) as f64;
+    PatternStats {
+        illuminated_fraction: lit / total,
+        center: c,
+        non_discreteness: 4.0 / n * level.iter().map(|l| l * (1.0 - l)).sum::<f64>(),
+    }
+}

@@ -1,0 +1,8 @@
+//! lce-design's library half: design files, the design-to-model build, pictures and VTK
+//! output. The binary (`main.rs`) wires them into commands.
+
+pub mod atomic;
+pub mod build;
+pub mod design;
+pub mod render;
+pub mod vtu;
