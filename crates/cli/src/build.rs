@@ -4,11 +4,16 @@
 use std::path::Path;
 
 use lce_fem::mesh::{CellKind, Mesh};
-use lce_fem::model::{edge_loads, NodalLoad, ShellModel, Support as FemSupport, SupportKind as FemKind};
+use lce_fem::model::{
+    edge_loads, NodalLoad, ShellModel, Support as FemSupport, SupportKind as FemKind,
+};
 use lce_fem::section::{Actuation, Material, PenetrationProfile};
 use nalgebra::Vector3;
 
-use crate::design::{read_pattern_csv, Design, DesignError, ElementKind, Geometry, Illumination, Load, Profile, SupportKind};
+use crate::design::{
+    read_pattern_csv, Design, DesignError, ElementKind, Geometry, Illumination, Load, Profile,
+    SupportKind,
+};
 
 /// A probe resolved to a node.
 #[derive(Debug, Clone)]
@@ -33,19 +38,29 @@ pub fn mesh_of(design: &Design) -> Mesh {
         ElementKind::Quad => CellKind::Quad,
     };
     match design.geometry {
-        Geometry::Rectangle { length, width, .. } => Mesh::rectangle(length, width, design.mesh.nx, design.mesh.ny, kind),
+        Geometry::Rectangle { length, width, .. } => {
+            Mesh::rectangle(length, width, design.mesh.nx, design.mesh.ny, kind)
+        }
         Geometry::Annulus {
             inner_radius,
             outer_radius,
             angle_deg,
             ..
-        } => Mesh::annulus(inner_radius, outer_radius, angle_deg, design.mesh.nx, design.mesh.ny, kind),
+        } => Mesh::annulus(
+            inner_radius,
+            outer_radius,
+            angle_deg,
+            design.mesh.nx,
+            design.mesh.ny,
+            kind,
+        ),
     }
 }
 
 pub fn build(design: &Design) -> Result<Built, lce_fem::FemError> {
     let mesh = mesh_of(design);
-    let edge_nodes = |e: crate::design::Edge| mesh.edges.get(e.as_str()).cloned().unwrap_or_default();
+    let edge_nodes =
+        |e: crate::design::Edge| mesh.edges.get(e.as_str()).cloned().unwrap_or_default();
     let mut supports = Vec::new();
     for s in &design.supports {
         let kind = match s.kind {
@@ -58,7 +73,10 @@ pub fn build(design: &Design) -> Result<Built, lce_fem::FemError> {
         };
         let nodes = match (s.edge, s.node) {
             (Some(e), _) => edge_nodes(e),
-            (None, Some(p)) => mesh.nearest_node(p, None).map(|n| vec![n.node]).unwrap_or_default(),
+            (None, Some(p)) => mesh
+                .nearest_node(p, None)
+                .map(|n| vec![n.node])
+                .unwrap_or_default(),
             (None, None) => Vec::new(),
         };
         supports.push(FemSupport { nodes, kind });
@@ -66,12 +84,18 @@ pub fn build(design: &Design) -> Result<Built, lce_fem::FemError> {
     let mut loads: Vec<NodalLoad> = Vec::new();
     for l in &design.loads {
         match l {
-            Load::EdgeMoment { edge, moment } => {
-                loads.extend(edge_loads(&mesh, &edge_nodes(*edge), Vector3::zeros(), Vector3::from(*moment)))
-            }
-            Load::EdgeForce { edge, force } => {
-                loads.extend(edge_loads(&mesh, &edge_nodes(*edge), Vector3::from(*force), Vector3::zeros()))
-            }
+            Load::EdgeMoment { edge, moment } => loads.extend(edge_loads(
+                &mesh,
+                &edge_nodes(*edge),
+                Vector3::zeros(),
+                Vector3::from(*moment),
+            )),
+            Load::EdgeForce { edge, force } => loads.extend(edge_loads(
+                &mesh,
+                &edge_nodes(*edge),
+                Vector3::from(*force),
+                Vector3::zeros(),
+            )),
             Load::PointForce { at, force } => {
                 if let Some(n) = mesh.nearest_node(*at, None) {
                     loads.push(NodalLoad {
@@ -108,7 +132,9 @@ pub fn build(design: &Design) -> Result<Built, lce_fem::FemError> {
         })
         .collect();
     let profile = match design.actuation.profile {
-        Profile::Exponential { penetration_depth } => PenetrationProfile::Exponential { penetration_depth },
+        Profile::Exponential { penetration_depth } => {
+            PenetrationProfile::Exponential { penetration_depth }
+        }
         Profile::Linear {} => PenetrationProfile::Linear,
         Profile::Uniform {} => PenetrationProfile::Uniform,
         Profile::Gradient {} => PenetrationProfile::Gradient,
@@ -133,7 +159,11 @@ pub fn build(design: &Design) -> Result<Built, lce_fem::FemError> {
 }
 
 /// Illumination level per design cell from the design (or an explicit pattern file).
-pub fn illumination(design: &Design, mesh: &Mesh, pattern: Option<&Path>) -> Result<Vec<f64>, DesignError> {
+pub fn illumination(
+    design: &Design,
+    mesh: &Mesh,
+    pattern: Option<&Path>,
+) -> Result<Vec<f64>, DesignError> {
     let n = mesh.n_cells();
     if let Some(p) = pattern {
         return read_pattern_csv(p, n);

@@ -14,7 +14,11 @@ use lce_fem::solver::{Equilibrium, Newton, NewtonSettings, SolveStatus};
 use serde_json::{json, Value};
 
 #[derive(Parser)]
-#[command(name = "lce-design", version, about = "Find where to shine light on a liquid-crystal-elastomer shell so that it bends into a wanted shape")]
+#[command(
+    name = "lce-design",
+    version,
+    about = "Find where to shine light on a liquid-crystal-elastomer shell so that it bends into a wanted shape"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -60,7 +64,11 @@ impl From<anyhow::Error> for Failure {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Simulate { design, pattern, out } => simulate(&design, pattern.as_deref(), out),
+        Command::Simulate {
+            design,
+            pattern,
+            out,
+        } => simulate(&design, pattern.as_deref(), out),
         Command::Check { design } => check(&design),
     };
     match result {
@@ -87,7 +95,10 @@ fn check(path: &Path) -> Result<u8, Failure> {
         built.model.n_equations
     );
     for p in &built.probes {
-        println!("probe '{}' -> node {} at {:?} (distance {:.3e})", p.name, p.node, p.reference, p.distance);
+        println!(
+            "probe '{}' -> node {} at {:?} (distance {:.3e})",
+            p.name, p.node, p.reference, p.distance
+        );
         if let Some(w) = &p.warning {
             println!("warning: {w}");
         }
@@ -143,25 +154,45 @@ fn simulate(path: &Path, pattern: Option<&Path>, out: Option<PathBuf>) -> Result
                 "  load {:.4} (+{:.4}): {} after {} iterations, |r| = {:.2e}",
                 s.load_factor,
                 s.increment,
-                if s.converged { "converged" } else { "not converged, cutting" },
+                if s.converged {
+                    "converged"
+                } else {
+                    "not converged, cutting"
+                },
                 s.residuals.len(),
                 s.residuals.last().copied().unwrap_or(0.0)
             )
         })
         .map_err(|e| Failure {
-            code: if matches!(e, lce_fem::FemError::Singular) { 2 } else { 1 },
+            code: if matches!(e, lce_fem::FemError::Singular) {
+                2
+            } else {
+                1
+            },
             error: anyhow::anyhow!("{}: {e}", path.display()),
         })?;
     let fem_s = t_fem.elapsed().as_secs_f64();
     let energies = newton.assembler.element_energies().to_vec();
-    write_outputs(&d, &built, &level, &eq, &energies, &dir, "simulate", json!({"total_s": t0.elapsed().as_secs_f64(), "fem_s": fem_s}))
-        .context("writing results")?;
+    write_outputs(
+        &d,
+        &built,
+        &level,
+        &eq,
+        &energies,
+        &dir,
+        "simulate",
+        json!({"total_s": t0.elapsed().as_secs_f64(), "fem_s": fem_s}),
+    )
+    .context("writing results")?;
     match &eq.status {
         SolveStatus::Converged => {
             eprintln!("converged; results in {}", dir.display());
             Ok(0)
         }
-        SolveStatus::Failed { last_load_factor, reason } => {
+        SolveStatus::Failed {
+            last_load_factor,
+            reason,
+        } => {
             eprintln!(
                 "error: the solve did not converge: {reason}; the last converged load factor is {last_load_factor:.6}, its state is written to {}",
                 dir.display()
@@ -205,7 +236,9 @@ fn write_outputs(
     let stats = build::pattern_stats(mesh, level);
     let (status, last) = match &eq.status {
         SolveStatus::Converged => ("converged", None),
-        SolveStatus::Failed { last_load_factor, .. } => ("solve_failed", Some(*last_load_factor)),
+        SolveStatus::Failed {
+            last_load_factor, ..
+        } => ("solve_failed", Some(*last_load_factor)),
     };
     let mut result = json!({
         "design": d.name,
@@ -227,10 +260,18 @@ fn write_outputs(
             result["message"] = json!(reason);
         }
     }
-    atomic::write_atomic(&dir.join("result.json"), serde_json::to_string_pretty(&result)?.as_bytes())?;
+    atomic::write_atomic(
+        &dir.join("result.json"),
+        serde_json::to_string_pretty(&result)?.as_bytes(),
+    )?;
 
     // per-node and per-cell fields
-    let deformed: Vec<[f64; 3]> = eq.state.positions.iter().map(|p| [p[0], p[1], p[2]]).collect();
+    let deformed: Vec<[f64; 3]> = eq
+        .state
+        .positions
+        .iter()
+        .map(|p| [p[0], p[1], p[2]])
+        .collect();
     let displacement: Vec<[f64; 3]> = (0..mesh.n_nodes())
         .map(|n| {
             let u = eq.state.displacement(mesh, n);
@@ -265,7 +306,10 @@ fn write_outputs(
         &dir.join("shape.vtu"),
         &deformed,
         &mesh.cells,
-        &[("displacement", &displacement), ("rotation_vector", &rotation)],
+        &[
+            ("displacement", &displacement),
+            ("rotation_vector", &rotation),
+        ],
         &[("illumination", level), ("strain_energy", &cell_energy)],
     )?;
     Ok(())
