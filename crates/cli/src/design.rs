@@ -1568,16 +1568,15 @@ fn describe(d: &Design) -> String {
             );
         }
     }
-    let (dir_x, dir_y) = match d.geometry {
-        Geometry::Rectangle { .. } => ("along x", "along y"),
-        Geometry::Annulus { .. } => ("radial", "circumferential"),
+    let cells = match d.geometry {
+        Geometry::Rectangle { .. } => format!("{} x {} cells", d.mesh.nx, d.mesh.ny),
+        Geometry::Annulus { .. } => {
+            format!("{} radial x {} circumferential cells", d.mesh.nx, d.mesh.ny)
+        }
     };
     let _ = writeln!(
         w,
-        "mesh:         {} x {} cells ({dir_x} x {dir_y}), {}: {} elements, {} nodes, {} dofs; \
-         element size {}",
-        d.mesh.nx,
-        d.mesh.ny,
+        "mesh:         {cells}, {}: {} elements, {} nodes, {} dofs; element size {}",
         match d.mesh.element {
             ElementKind::Tri => "3-node triangles (2 per cell)",
             ElementKind::Quad => "4-node quadrilaterals",
@@ -1596,7 +1595,7 @@ fn describe(d: &Design) -> String {
     let a = &d.actuation;
     let profile = match a.profile {
         Profile::Exponential { penetration_depth } => format!(
-            "exponential, penetration depth {} ({} of the thickness)",
+            "exponential, penetration depth {} (= {} h)",
             num(penetration_depth),
             sig(penetration_depth / h)
         ),

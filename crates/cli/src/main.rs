@@ -121,6 +121,7 @@ fn newton_settings(d: &design::Design) -> NewtonSettings {
         max_iterations: d.solver.max_newton_iterations,
         line_search: d.solver.line_search,
         min_step: d.solver.min_step,
+        symmetric_tangent: None,
     }
 }
 

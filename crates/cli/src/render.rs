@@ -138,6 +138,7 @@ fn nice_length(target: f64) -> f64 {
 /// `level` (in [0, 1]; lightly shaded by its orientation), thin element edges, the deformed
 /// boundary in black and the undeformed boundary (`outline`: node pairs) in grey, on an
 /// equal-aspect box spanning both shapes, with a colour bar "illumination".
+#[allow(clippy::too_many_arguments)]
 pub fn deformed_png(
     path: &Path,
     title: &str,
@@ -478,7 +479,8 @@ fn axis_edge(
             }
         })
         .collect();
-    let mut best: Option<((i32, i32), ([f64; 3], [f64; 3]))> = None;
+    type Edge3 = ([f64; 3], [f64; 3]);
+    let mut best: Option<((i32, i32), Edge3)> = None;
     for i in 0..3 {
         if i == idx {
             continue;
@@ -1043,6 +1045,7 @@ mod tests {
     }
 
     /// 2 x 2 cells of a 2 x 1 rectangle, split into triangles: nodes, triangles, outline.
+    #[allow(clippy::type_complexity)]
     fn mesh() -> (Vec<[f64; 3]>, Vec<[usize; 3]>, Vec<[usize; 2]>) {
         let mut nodes = Vec::new();
         for j in 0..3 {

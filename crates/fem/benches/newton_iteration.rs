@@ -20,9 +20,11 @@ fn peak_rss_mb() -> f64 {
     std::fs::read_to_string("/proc/self/status")
         .ok()
         .and_then(|s| {
-            s.lines()
-                .find(|l| l.starts_with("VmHWM"))
-                .and_then(|l| l.split_whitespace().nth(1).and_then(|v| v.parse::<f64>().ok()))
+            s.lines().find(|l| l.starts_with("VmHWM")).and_then(|l| {
+                l.split_whitespace()
+                    .nth(1)
+                    .and_then(|v| v.parse::<f64>().ok())
+            })
         })
         .map(|kb| kb / 1024.0)
         .unwrap_or(f64::NAN)
@@ -38,7 +40,12 @@ fn main() {
             nodes: mesh.edges["x_min"].clone(),
             kind: SupportKind::Clamped,
         };
-        let loads = edge_loads(&mesh, &mesh.edges["x_max"], Vector3::new(0.0, 0.0, 1.0), Vector3::zeros());
+        let loads = edge_loads(
+            &mesh,
+            &mesh.edges["x_max"],
+            Vector3::new(0.0, 0.0, 1.0),
+            Vector3::zeros(),
+        );
         let model = ShellModel::new(
             mesh,
             0.1,
@@ -62,13 +69,16 @@ fn main() {
         let illum = vec![0.5; model.n_cells()];
         let scales = model.element_scales(&illum, 1.0);
         for threads in [1, 2] {
-            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
             pool.install(|| {
                 let mut asm = Assembler::new(&model);
                 let mut lin = LinearSolver::new();
                 let mut state = ShellState::reference(&model.mesh);
                 let ev = asm.evaluate(&model, &state, &scales, 1.0, true);
-                lin.factorize(asm.tangent()).unwrap();
+                lin.factorize_tangent(&asm).unwrap();
                 let mut d: Vec<f64> = ev.residual.iter().map(|r| -r * 0.01).collect();
                 lin.solve(&mut d).unwrap();
                 state.apply_increment(&model, &d, 1.0);
@@ -79,7 +89,7 @@ fn main() {
                     let ev = asm.evaluate(&model, &state, &scales, 1.0, true);
                     ta.push(t.elapsed());
                     let t = Instant::now();
-                    lin.factorize(asm.tangent()).unwrap();
+                    lin.factorize_tangent(&asm).unwrap();
                     tn.push(t.elapsed());
                     let mut rhs = ev.residual.clone();
                     let t = Instant::now();

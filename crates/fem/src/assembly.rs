@@ -9,10 +9,28 @@ use rayon::prelude::*;
 use crate::corotational::{Mat18, Vec18};
 use crate::model::{ShellModel, ShellState, NODE_DOFS};
 
+/// Which tangent the assembler gathers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TangentForm {
+    /// The exact (unsymmetric) tangent over the full pattern, for LU.
+    Full,
+    /// Its symmetric part ½(K + Kᵀ) over the upper triangle, for LDLᵀ. At equilibrium
+    /// under conservative loading the two agree (Nour-Omid & Rankin 1991).
+    SymmetricUpper,
+}
+
 /// Sparsity pattern over the free equations and the gather maps of element contributions.
 pub struct Assembler {
+    /// What `evaluate` gathers when asked for a tangent.
+    pub form: TangentForm,
     symbolic: SymbolicSparseColMat<usize>,
     values: Vec<f64>,
+    upper_symbolic: SymbolicSparseColMat<usize>,
+    upper_values: Vec<f64>,
+    /// Upper entry k gathers ½ × entries ku_src[ku_ptr[k]..ku_ptr[k+1]] (both triangles;
+    /// diagonal sources listed twice).
+    ku_ptr: Vec<usize>,
+    ku_src: Vec<u32>,
     /// CSC entry k gathers element-matrix entries k_src[k_ptr[k]..k_ptr[k+1]]
     /// (flat index element*324 + b*18 + a: column-major element matrices).
     k_ptr: Vec<usize>,
@@ -93,13 +111,55 @@ impl Assembler {
                 }
             }
         }
+        // upper pattern: row ≤ col within each column of the full pattern
+        let mut u_col_ptr = vec![0usize; n + 1];
+        let mut u_row_idx = Vec::new();
+        for col in 0..n {
+            for &row in &row_idx[col_ptr[col]..col_ptr[col + 1]] {
+                if row <= col {
+                    u_row_idx.push(row);
+                }
+            }
+            u_col_ptr[col + 1] = u_row_idx.len();
+        }
+        let find_upper = |col: usize, row: usize| -> usize {
+            let s = &u_row_idx[u_col_ptr[col]..u_col_ptr[col + 1]];
+            u_col_ptr[col] + s.binary_search(&row).expect("entry in upper pattern")
+        };
+        let mut ku_pairs: Vec<(usize, u32)> = Vec::with_capacity(model.elements.len() * 342);
+        for (e, el) in model.elements.iter().enumerate() {
+            let eq: Vec<Option<usize>> = (0..18)
+                .map(|a| model.equation[NODE_DOFS * el.nodes[a / 6] + a % 6])
+                .collect();
+            for a in 0..18 {
+                let Some(row) = eq[a] else { continue };
+                for b in 0..18 {
+                    if let Some(col) = eq[b] {
+                        let pos = find_upper(row.max(col), row.min(col));
+                        let src = (e * 324 + b * 18 + a) as u32;
+                        ku_pairs.push((pos, src));
+                        if row == col {
+                            ku_pairs.push((pos, src));
+                        }
+                    }
+                }
+            }
+        }
+        let (ku_ptr, ku_src) = bucket(u_row_idx.len(), &ku_pairs);
+        let unnz = u_row_idx.len();
+        let upper_symbolic = SymbolicSparseColMat::new_checked(n, n, u_col_ptr, None, u_row_idx);
         let (k_ptr, k_src) = bucket(nnz, &k_pairs);
         let (f_ptr, f_src) = bucket(n, &f_pairs);
         let symbolic = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
         let ne = model.elements.len();
         Assembler {
+            form: TangentForm::SymmetricUpper,
             symbolic,
             values: vec![0.0; nnz],
+            upper_symbolic,
+            upper_values: vec![0.0; unnz],
+            ku_ptr,
+            ku_src,
             k_ptr,
             k_src,
             f_ptr,
@@ -115,7 +175,10 @@ impl Assembler {
     }
 
     pub fn nnz(&self) -> usize {
-        self.values.len()
+        match self.form {
+            TangentForm::Full => self.values.len(),
+            TangentForm::SymmetricUpper => self.upper_values.len(),
+        }
     }
 
     /// Evaluate residual (and tangent if asked) at `state` with element actuation scales
@@ -160,7 +223,23 @@ impl Assembler {
                 residual[*eq] -= load_factor * model.external[dof];
             }
         }
-        if want_tangent {
+        if want_tangent && self.form == TangentForm::SymmetricUpper {
+            let ek = &self.elem_k;
+            let k_ptr = &self.ku_ptr;
+            let k_src = &self.ku_src;
+            self.upper_values
+                .par_iter_mut()
+                .enumerate()
+                .for_each(|(k, v)| {
+                    let mut s = 0.0;
+                    for &src in &k_src[k_ptr[k]..k_ptr[k + 1]] {
+                        let src = src as usize;
+                        s += ek[src / 324].as_slice()[src % 324];
+                    }
+                    *v = 0.5 * s;
+                });
+        }
+        if want_tangent && self.form == TangentForm::Full {
             let ek = &self.elem_k;
             let k_ptr = &self.k_ptr;
             let k_src = &self.k_src;
@@ -185,9 +264,14 @@ impl Assembler {
         }
     }
 
-    /// Assembled tangent of the last evaluation with `want_tangent`.
+    /// Assembled full tangent of the last evaluation with `want_tangent` (form `Full`).
     pub fn tangent(&self) -> SparseColMatRef<'_, usize, f64> {
         SparseColMatRef::new(self.symbolic.as_ref(), &self.values)
+    }
+
+    /// Upper triangle of the symmetric part of the tangent (form `SymmetricUpper`).
+    pub fn tangent_upper(&self) -> SparseColMatRef<'_, usize, f64> {
+        SparseColMatRef::new(self.upper_symbolic.as_ref(), &self.upper_values)
     }
 
     /// Element energies of the last evaluation.

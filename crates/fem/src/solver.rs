@@ -3,7 +3,7 @@
 
 use std::time::{Duration, Instant};
 
-use crate::assembly::Assembler;
+use crate::assembly::{Assembler, TangentForm};
 use crate::error::FemError;
 use crate::linear::LinearSolver;
 use crate::model::{ShellModel, ShellState};
@@ -23,6 +23,11 @@ pub struct NewtonSettings {
     pub line_search: bool,
     /// Smallest increment, as a fraction of the full load, before giving up.
     pub min_step: f64,
+    /// Factorise the symmetric part of the tangent (LDLᵀ) instead of the full tangent (LU).
+    /// None: automatic, symmetric unless the model carries external moments (a fixed-axis
+    /// moment is not conservative, and the tangent's skew part then persists at
+    /// equilibrium).
+    pub symmetric_tangent: Option<bool>,
 }
 
 impl Default for NewtonSettings {
@@ -33,6 +38,7 @@ impl Default for NewtonSettings {
             max_iterations: 25,
             line_search: true,
             min_step: 1e-4,
+            symmetric_tangent: None,
         }
     }
 }
@@ -101,8 +107,18 @@ impl Newton {
             .map(|e| e.stiffness.norm_squared())
             .sum::<f64>()
             .sqrt();
+        let has_moments = model
+            .external
+            .chunks(crate::model::NODE_DOFS)
+            .any(|c| c[3..].iter().any(|m| *m != 0.0));
+        let mut assembler = Assembler::new(model);
+        assembler.form = if settings.symmetric_tangent.unwrap_or(!has_moments) {
+            TangentForm::SymmetricUpper
+        } else {
+            TangentForm::Full
+        };
         Newton {
-            assembler: Assembler::new(model),
+            assembler,
             linear: LinearSolver::new(),
             settings,
             time_assembly: Duration::ZERO,
@@ -304,7 +320,7 @@ impl Newton {
             if !rn.is_finite() {
                 return Ok((false, residuals));
             }
-            self.linear.factorize(self.assembler.tangent())?;
+            self.linear.factorize_tangent(&self.assembler)?;
             let energy_ok = last_energy <= s.tolerance * energy0.unwrap_or(f64::INFINITY);
             let fresh_tangent = it > 0 || predictor_lambda.is_none();
             // reference: the applied load, floored by the element force scale so that the

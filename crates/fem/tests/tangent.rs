@@ -2,7 +2,7 @@
 //! differences of the assembled internal force at a deformed, actuated state, and Newton
 //! converges quadratically near the solution.
 
-use lce_fem::assembly::Assembler;
+use lce_fem::assembly::{Assembler, TangentForm};
 use lce_fem::mesh::{CellKind, Mesh};
 use lce_fem::model::{ShellModel, ShellState, Support, SupportKind};
 use lce_fem::rotation::exp_so3;
@@ -62,6 +62,7 @@ fn assembled_tangent_matches_central_differences() {
         .collect();
     let scales = model.element_scales(&illum, 0.8);
     let mut asm = Assembler::new(&model);
+    asm.form = TangentForm::Full;
     asm.evaluate(&model, &state, &scales, 0.8, true);
     let k = asm.tangent().to_dense();
     let n = model.n_equations;
@@ -91,6 +92,8 @@ fn assembled_tangent_matches_central_differences() {
 
 #[test]
 fn newton_converges_quadratically_near_the_solution() {
+    // With no external moments the solver factorises the symmetric part of the tangent (its
+    // skew part vanishes at equilibrium); Newton must still converge quadratically.
     use lce_fem::solver::{Newton, NewtonSettings};
     let model = model(16, 2);
     let illum = vec![1.0; model.n_cells()];
@@ -147,8 +150,11 @@ fn assembly_is_bitwise_identical_for_one_and_two_threads() {
         pool.install(|| {
             let mut asm = Assembler::new(&model);
             let ev = asm.evaluate(&model, &state, &scales, 1.0, true);
-            let k = asm.tangent();
-            (ev.residual, k.val().to_vec(), ev.energy)
+            let mut k = asm.tangent_upper().val().to_vec();
+            asm.form = TangentForm::Full;
+            asm.evaluate(&model, &state, &scales, 1.0, true);
+            k.extend_from_slice(asm.tangent().val());
+            (ev.residual, k, ev.energy)
         })
     };
     let (r1, k1, e1) = run(1);
