@@ -200,3 +200,32 @@ fn broken_designs_exit_2_naming_file_and_field() {
         assert_eq!(code, 2, "{tag}: check exit {code}");
     }
 }
+
+#[test]
+fn failed_solve_exits_1_and_writes_last_converged_state() {
+    let dir = scratch("fail");
+    let f = dir.join("stiff.json");
+    // one Newton iteration per increment and a large minimum increment: the solve must fail
+    let text = edited(
+        "\"illumination\": {\"kind\": \"uniform\", \"level\": 1.0}",
+        "\"illumination\": {\"kind\": \"uniform\", \"level\": 1.0},\n  \"solver\": {\"load_steps\": 1, \"newton_tolerance\": 1e-12, \"max_newton_iterations\": 1, \"line_search\": false, \"min_step\": 0.5}",
+    );
+    std::fs::write(&f, text).unwrap();
+    let out = dir.join("out");
+    let (code, msg) = run(&[
+        "simulate",
+        f.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{msg}");
+    assert!(
+        msg.contains("did not converge") && msg.contains("last converged load factor"),
+        "{msg}"
+    );
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("result.json")).unwrap()).unwrap();
+    assert_eq!(r["status"], "solve_failed");
+    assert!(r["last_load_factor"].as_f64().unwrap() < 1.0);
+    assert!(out.join("deformed.png").exists() && out.join("shape.vtu").exists());
+}

@@ -202,6 +202,50 @@ impl ShellModel {
         self.mesh.n_cells()
     }
 
+    /// Whether the supports restrain all six rigid-body motions: the rigid modes
+    /// (translations t, rotations ω: δu = ω × (x - c), δθ = ω, rotations scaled by a length)
+    /// restricted to the fixed DOFs must have rank 6 (smallest eigenvalue of their Gram matrix
+    /// above 1e-10 of the largest).
+    pub fn restrains_rigid_motion(&self) -> bool {
+        let nodes = &self.mesh.nodes;
+        let n = nodes.len() as f64;
+        let mut c = Vector3::zeros();
+        for p in nodes {
+            c += Vector3::from(*p) / n;
+        }
+        let scale = self.mesh.element_size.max(1e-300);
+        let mut gram = nalgebra::Matrix6::<f64>::zeros();
+        for (i, p) in nodes.iter().enumerate() {
+            let r = (Vector3::from(*p) - c) / scale;
+            for k in 0..NODE_DOFS {
+                if self.equation[NODE_DOFS * i + k].is_some() {
+                    continue;
+                }
+                // row of the 6 rigid modes at this fixed DOF
+                let mut row = [0.0; 6];
+                if k < 3 {
+                    row[k] = 1.0;
+                    for w in 0..3 {
+                        let mut e = Vector3::zeros();
+                        e[w] = 1.0;
+                        row[3 + w] = e.cross(&r)[k];
+                    }
+                } else {
+                    row[k] = 1.0;
+                }
+                for a in 0..6 {
+                    for b in 0..6 {
+                        gram[(a, b)] += row[a] * row[b];
+                    }
+                }
+            }
+        }
+        let eig = gram.symmetric_eigenvalues();
+        let max = eig.iter().fold(0.0f64, |m, v| m.max(*v));
+        let min = eig.iter().fold(f64::INFINITY, |m, v| m.min(*v));
+        max > 0.0 && min > 1e-10 * max
+    }
+
     /// Actuation scale s of each element: load factor × illumination of its cell.
     pub fn element_scales(&self, illumination: &[f64], load_factor: f64) -> Vec<f64> {
         self.mesh

@@ -157,6 +157,9 @@ impl Newton {
         start: Option<&ShellState>,
         log: &mut dyn FnMut(&StepLog),
     ) -> Result<Equilibrium, FemError> {
+        if !model.restrains_rigid_motion() {
+            return Err(FemError::Singular);
+        }
         if illumination.len() != model.n_cells() {
             return Err(FemError::IlluminationLength {
                 expected: model.n_cells(),

@@ -163,3 +163,86 @@ fn assembly_is_bitwise_identical_for_one_and_two_threads() {
     assert!(k1.iter().zip(&k2).all(|(a, b)| a.to_bits() == b.to_bits()));
     assert_eq!(e1.to_bits(), e2.to_bits());
 }
+
+#[test]
+fn unsupported_shell_is_reported_not_a_panic() {
+    use lce_fem::solver::{Newton, NewtonSettings};
+    let mesh = Mesh::rectangle(10.0, 3.0, 4, 2, CellKind::Tri);
+    let model = ShellModel::new(
+        mesh,
+        0.5,
+        Material {
+            young: 100.0,
+            poisson: 0.3,
+        },
+        Actuation {
+            strain_parallel: -0.05,
+            strain_perpendicular: 0.0,
+            profile: PenetrationProfile::Linear,
+        },
+        0.0,
+        &[],
+        &[],
+    )
+    .unwrap();
+    let illum = vec![1.0; model.n_cells()];
+    for symmetric in [true, false] {
+        let mut newton = Newton::new(
+            &model,
+            NewtonSettings {
+                symmetric_tangent: Some(symmetric),
+                ..Default::default()
+            },
+        );
+        let err = newton.solve(&model, &illum, None, &mut |_| {}).unwrap_err();
+        assert!(matches!(err, lce_fem::FemError::Singular), "{err}");
+        assert!(err
+            .to_string()
+            .contains("not supported against rigid motion"));
+    }
+}
+
+#[test]
+fn rigid_motion_restraint_check() {
+    let mesh = Mesh::rectangle(10.0, 3.0, 4, 2, CellKind::Tri);
+    let mk = |supports: Vec<Support>| {
+        ShellModel::new(
+            mesh.clone(),
+            0.5,
+            Material {
+                young: 100.0,
+                poisson: 0.3,
+            },
+            Actuation {
+                strain_parallel: 0.0,
+                strain_perpendicular: 0.0,
+                profile: PenetrationProfile::Uniform,
+            },
+            0.0,
+            &supports,
+            &[],
+        )
+        .unwrap()
+        .restrains_rigid_motion()
+    };
+    let edge = mesh.edges["x_min"].clone();
+    assert!(mk(vec![Support {
+        nodes: edge.clone(),
+        kind: SupportKind::Clamped
+    }]));
+    // a pinned straight edge leaves the rotation about that edge free
+    assert!(!mk(vec![Support {
+        nodes: edge.clone(),
+        kind: SupportKind::Pinned
+    }]));
+    assert!(!mk(vec![Support {
+        nodes: vec![0],
+        kind: SupportKind::Pinned
+    }]));
+    assert!(!mk(vec![]));
+    // three non-collinear pinned nodes restrain everything
+    assert!(mk(vec![Support {
+        nodes: vec![0, 4, 14],
+        kind: SupportKind::Pinned
+    }]));
+}
