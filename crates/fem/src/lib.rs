@@ -13,6 +13,7 @@ pub mod mesh;
 pub mod model;
 pub mod rotation;
 pub mod section;
+pub mod sensitivity;
 pub mod solver;
 
 pub use error::FemError;
