@@ -223,3 +223,15 @@ pub fn pattern_stats(mesh: &Mesh, level: &[f64]) -> PatternStats {
         non_discreteness: 4.0 / n * level.iter().map(|l| l * (1.0 - l)).sum::<f64>(),
     }
 }
+
+/// Newton settings of a design's `solver` block.
+pub fn newton_settings(d: &Design) -> lce_fem::solver::NewtonSettings {
+    lce_fem::solver::NewtonSettings {
+        load_steps: d.solver.load_steps,
+        tolerance: d.solver.newton_tolerance,
+        max_iterations: d.solver.max_newton_iterations,
+        line_search: d.solver.line_search,
+        min_step: d.solver.min_step,
+        symmetric_tangent: None,
+    }
+}

@@ -4,5 +4,6 @@
 pub mod atomic;
 pub mod build;
 pub mod design;
+pub mod gradcheck;
 pub mod render;
 pub mod vtu;

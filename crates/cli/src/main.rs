@@ -1,6 +1,6 @@
 //! lce-design: where to shine light on an LCE shell so that it bends into a wanted shape.
 
-use lce_design::{atomic, build, design, render, vtu};
+use lce_design::{atomic, build, design, gradcheck, render, vtu};
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -10,7 +10,7 @@ use anyhow::Context;
 use clap::{Parser, Subcommand};
 use lce_fem::model::ShellState;
 use lce_fem::rotation::log_so3;
-use lce_fem::solver::{Equilibrium, Newton, NewtonSettings, SolveStatus};
+use lce_fem::solver::{Equilibrium, Newton, SolveStatus};
 use serde_json::{json, Value};
 
 #[derive(Parser)]
@@ -38,6 +38,23 @@ enum Command {
     },
     /// Validate a design file and print what it describes.
     Check { design: PathBuf },
+    /// Compare the adjoint gradient of the objective and the area constraint with central
+    /// finite differences at random elements of a random design; prints one JSON line.
+    Gradcheck {
+        design: PathBuf,
+        /// Number of random elements to check.
+        #[arg(long, default_value_t = 8)]
+        samples: usize,
+        /// Seed of the random design and of the element choice.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Finite-difference step on the design variables.
+        #[arg(long, default_value_t = 1e-5)]
+        step: f64,
+        /// Projection sharpness beta (the continuation starts at 1).
+        #[arg(long, default_value_t = 1.0)]
+        beta: f64,
+    },
 }
 
 /// A failure with its exit status: 2 for bad input, 1 for a failed computation.
@@ -70,6 +87,16 @@ fn main() -> ExitCode {
             out,
         } => simulate(&design, pattern.as_deref(), out),
         Command::Check { design } => check(&design),
+        Command::Gradcheck {
+            design,
+            samples,
+            seed,
+            step,
+            beta,
+        } => gradcheck::run(&design, samples, seed, step, beta).map_err(|e| Failure {
+            code: e.code,
+            error: e.error,
+        }),
     };
     match result {
         Ok(code) => ExitCode::from(code),
@@ -114,17 +141,6 @@ fn out_dir(d: &design::Design, out: Option<PathBuf>) -> Result<PathBuf, Failure>
     Ok(dir)
 }
 
-fn newton_settings(d: &design::Design) -> NewtonSettings {
-    NewtonSettings {
-        load_steps: d.solver.load_steps,
-        tolerance: d.solver.newton_tolerance,
-        max_iterations: d.solver.max_newton_iterations,
-        line_search: d.solver.line_search,
-        min_step: d.solver.min_step,
-        symmetric_tangent: None,
-    }
-}
-
 fn simulate(path: &Path, pattern: Option<&Path>, out: Option<PathBuf>) -> Result<u8, Failure> {
     let t0 = Instant::now();
     let d = design::load_design(path)?;
@@ -147,7 +163,7 @@ fn simulate(path: &Path, pattern: Option<&Path>, out: Option<PathBuf>) -> Result
         model.n_cells(),
         model.n_equations
     );
-    let mut newton = Newton::new(model, newton_settings(&d));
+    let mut newton = Newton::new(model, build::newton_settings(&d));
     let t_fem = Instant::now();
     let eq = newton
         .solve(model, &level, None, &mut |s| {

@@ -1,1 +1,29 @@
+//! Optimiser building blocks for illumination-pattern topology optimisation of
+//! light-actuated (liquid-crystal elastomer) shells.
+//!
+//! * [`filter`]: linear-hat density filter on arbitrary point clouds
+//!   (Bruns & Tortorelli 2001; Bourdin 2001).
+//! * [`projection`]: smoothed Heaviside projection, tanh form
+//!   (Wang, Lazarov & Sigmund 2011), with a simple β-continuation helper.
+//! * [`mma`]: the Method of Moving Asymptotes (Svanberg 1987, asymptote and
+//!   coefficient rules of Svanberg's 2007 note) whose convex subproblem is solved
+//!   as a second-order cone program by Clarabel.
+//! * [`oc`]: optimality-criteria update for a single linear resource constraint.
+//! * [`objective`]: position and tip-displacement objectives of the equilibrium state.
+//! * [`problem`]: ρ → filter → projection → illumination → equilibrium → objective and area
+//!   constraint, with adjoint gradients.
+//!
+//! All fallible functions return [`OptError`].
 
+// Index loops mirror the subscripted equations in the docs.
+#![allow(clippy::needless_range_loop)]
+
+pub mod filter;
+pub mod mma;
+pub mod objective;
+pub mod oc;
+pub mod problem;
+pub mod projection;
+
+mod error;
+pub use error::OptError;

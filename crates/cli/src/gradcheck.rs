@@ -1,0 +1,206 @@
+//! `lce-design gradcheck`: the adjoint gradient of a design's objective and area constraint
+//! against central finite differences at random elements of a random design (SPEC §5).
+
+use std::path::Path;
+
+use anyhow::anyhow;
+use lce_fem::solver::SolveStatus;
+use lce_opt::filter::DensityFilter;
+use lce_opt::objective::Objective;
+use lce_opt::problem::IlluminationProblem;
+use lce_opt::projection::HeavisideProjection;
+use rand::seq::index::sample;
+use rand::{Rng, SeedableRng};
+use serde_json::json;
+
+use crate::build;
+use crate::design::{self, Design, DesignError};
+
+/// A failure with its exit status (2 bad input, 1 computation).
+pub struct CommandError {
+    pub code: u8,
+    pub error: anyhow::Error,
+}
+
+impl From<DesignError> for CommandError {
+    fn from(e: DesignError) -> Self {
+        CommandError {
+            code: 2,
+            error: e.into(),
+        }
+    }
+}
+
+fn bad(path: &Path, field: &str, msg: &str) -> CommandError {
+    CommandError {
+        code: 2,
+        error: anyhow!("{}: field '{field}': {msg}", path.display()),
+    }
+}
+
+fn failed(e: impl std::fmt::Display) -> CommandError {
+    CommandError {
+        code: 1,
+        error: anyhow!("{e}"),
+    }
+}
+
+/// The optimisation problem of a design (objective, filter, projection at `beta`).
+pub fn problem(path: &Path, d: &Design, beta: f64) -> Result<IlluminationProblem, CommandError> {
+    let built = build::build(d).map_err(|e| CommandError {
+        code: 2,
+        error: anyhow!("{}: {e}", path.display()),
+    })?;
+    let model = built.model;
+    let length = d.geometry.length_scale();
+    let objective = match &d.objective {
+        Some(design::Objective::Position { probe, target }) => {
+            let p = built
+                .probes
+                .iter()
+                .find(|p| &p.name == probe)
+                .ok_or_else(|| bad(path, "objective.probe", "unknown probe"))?;
+            Objective::Position {
+                node: p.node,
+                target: *target,
+                length,
+            }
+        }
+        Some(design::Objective::TipDisplacement { edge, direction }) => {
+            Objective::TipDisplacement {
+                nodes: model
+                    .mesh
+                    .edges
+                    .get(edge.as_str())
+                    .cloned()
+                    .unwrap_or_default(),
+                direction: *direction,
+                length,
+            }
+        }
+        Some(design::Objective::Path { probe, targets, .. }) => {
+            // the gradient of a path objective is that of its first target's position objective
+            let p = built
+                .probes
+                .iter()
+                .find(|p| &p.name == probe)
+                .ok_or_else(|| bad(path, "objective.probe", "unknown probe"))?;
+            Objective::Position {
+                node: p.node,
+                target: targets[0],
+                length,
+            }
+        }
+        None => return Err(bad(path, "objective", "gradcheck needs an objective")),
+    };
+    let radius = d
+        .filter
+        .as_ref()
+        .map(|f| f.radius)
+        .ok_or_else(|| bad(path, "filter", "gradcheck needs a filter (filter.radius)"))?;
+    let eta = d.filter.as_ref().map(|f| f.projection.eta).unwrap_or(0.5);
+    let fraction_max = d
+        .constraints
+        .as_ref()
+        .map(|c| c.illuminated_fraction_max)
+        .ok_or_else(|| {
+            bad(
+                path,
+                "constraints",
+                "gradcheck needs constraints.illuminated_fraction_max",
+            )
+        })?;
+    let filter = DensityFilter::new(
+        &model.mesh.cell_centroids(),
+        &model.mesh.cell_areas(),
+        radius,
+    )
+    .map_err(failed)?;
+    let projection =
+        HeavisideProjection::new(eta, beta).map_err(|e| bad(path, "--beta", &e.to_string()))?;
+    let mut settings = build::newton_settings(d);
+    settings.tolerance = settings.tolerance.min(1e-12);
+    Ok(IlluminationProblem::new(
+        model,
+        objective,
+        filter,
+        projection,
+        fraction_max,
+        settings,
+    ))
+}
+
+pub fn run(
+    path: &Path,
+    samples: usize,
+    seed: u64,
+    step: f64,
+    beta: f64,
+) -> Result<u8, CommandError> {
+    let d = design::load_design(path)?;
+    if samples == 0 {
+        return Err(bad(path, "--samples", "must be >= 1"));
+    }
+    if !(step > 0.0 && step < 0.1) {
+        return Err(bad(path, "--step", "must be in (0, 0.1)"));
+    }
+    let mut pb = problem(path, &d, beta)?;
+    let n = pb.model.n_cells();
+    let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
+    let rho: Vec<f64> = (0..n).map(|_| rng.random_range(0.3..0.7)).collect();
+    let base = pb.evaluate(&rho, None).map_err(failed)?;
+    if base.equilibrium.status != SolveStatus::Converged {
+        return Err(failed(
+            "the equilibrium of the random design did not converge",
+        ));
+    }
+    let state = base.equilibrium.state.clone();
+    let gmax = base
+        .objective_gradient
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    let cmax = base
+        .constraint_gradient
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    let picks = sample(&mut rng, n, samples.min(n)).into_vec();
+    let (mut obj_err, mut con_err) = (0.0f64, 0.0f64);
+    let mut rows = Vec::new();
+    for &e in &picks {
+        let mut vals = [(0.0, 0.0); 2];
+        for (k, sgn) in [1.0, -1.0].into_iter().enumerate() {
+            let mut r = rho.clone();
+            r[e] += sgn * step;
+            let ev = pb.evaluate(&r, Some(&state)).map_err(failed)?;
+            if ev.equilibrium.status != SolveStatus::Converged {
+                return Err(failed(format!(
+                    "the perturbed equilibrium at element {e} did not converge"
+                )));
+            }
+            vals[k] = (ev.objective, ev.constraint);
+        }
+        let fd_obj = (vals[0].0 - vals[1].0) / (2.0 * step);
+        let fd_con = (vals[0].1 - vals[1].1) / (2.0 * step);
+        let (ga, gc) = (base.objective_gradient[e], base.constraint_gradient[e]);
+        if ga.abs() > 1e-3 * gmax {
+            obj_err = obj_err.max((fd_obj - ga).abs() / ga.abs());
+        }
+        if gc.abs() > 1e-3 * cmax {
+            con_err = con_err.max((fd_con - gc).abs() / gc.abs());
+        }
+        rows.push(json!({"element": e, "adjoint": ga, "finite_difference": fd_obj, "constraint_adjoint": gc, "constraint_finite_difference": fd_con}));
+    }
+    let line = json!({
+        "max_rel_error": obj_err.max(con_err),
+        "objective_max_rel_error": obj_err,
+        "constraint_max_rel_error": con_err,
+        "samples": picks.len(),
+        "step": step,
+        "beta": beta,
+        "seed": seed,
+        "objective": base.objective,
+        "components": rows,
+    });
+    println!("{line}");
+    Ok(0)
+}

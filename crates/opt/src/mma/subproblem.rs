@@ -1,0 +1,145 @@
+//! The convex, separable MMA subproblem and its own KKT conditions.
+
+use super::{KktResidual, MmaMultipliers};
+
+/// One MMA subproblem (Svanberg 1987, eq. (3.4); notation of Svanberg's 2007
+/// note "MMA and GCMMA – two methods for nonlinear optimization", §3):
+///
+/// ```text
+///   min   Σ_j [p0_j/(U_j − x_j) + q0_j/(x_j − L_j)] + a0 z + Σ_i (c_i y_i + ½ d_i y_i²)
+///   s.t.  Σ_j [p_ij/(U_j − x_j) + q_ij/(x_j − L_j)] − a_i z − y_i ≤ b_i,   i = 1..m
+///         α_j ≤ x_j ≤ β_j,   y ≥ 0,   z ≥ 0.
+/// ```
+///
+/// All coefficients `p, q ≥ 0` and `L_j < α_j ≤ β_j < U_j`. The constant
+/// `r0 = f0(x_k) − Σ_j [p0_j/(U_j − x_k,j) + q0_j/(x_k,j − L_j)]` of the
+/// objective is kept only for reporting the predicted objective value.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MmaSubproblem {
+    /// Number of variables.
+    pub n: usize,
+    /// Number of constraints.
+    pub m: usize,
+    /// Expansion point `x_k`.
+    pub x: Vec<f64>,
+    /// Lower asymptotes `L`.
+    pub low: Vec<f64>,
+    /// Upper asymptotes `U`.
+    pub upp: Vec<f64>,
+    /// Lower bounds `α` (move limits included).
+    pub alpha: Vec<f64>,
+    /// Upper bounds `β` (move limits included).
+    pub beta: Vec<f64>,
+    /// Objective coefficients `p0_j`.
+    pub p0: Vec<f64>,
+    /// Objective coefficients `q0_j`.
+    pub q0: Vec<f64>,
+    /// Constraint coefficients `p_ij`, `m × n` row-major.
+    pub p: Vec<f64>,
+    /// Constraint coefficients `q_ij`, `m × n` row-major.
+    pub q: Vec<f64>,
+    /// Right-hand sides `b_i`.
+    pub b: Vec<f64>,
+    /// Objective constant `r0` (reporting only).
+    pub r0: f64,
+    /// Weight of `z` in the objective.
+    pub a0: f64,
+    /// Weights of `z` in the constraints.
+    pub a: Vec<f64>,
+    /// Linear weights of `y`.
+    pub c: Vec<f64>,
+    /// Quadratic weights of `y`.
+    pub d: Vec<f64>,
+}
+
+/// A solution of an [`MmaSubproblem`] with its multipliers.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SubproblemSolution {
+    /// Primal `x`.
+    pub x: Vec<f64>,
+    /// `y`, `z` and all multipliers (`xsi`/`eta` belong to `α ≤ x ≤ β`).
+    pub mult: MmaMultipliers,
+    /// Interior-point iterations used.
+    pub iterations: u32,
+    /// Solver status in words.
+    pub status: String,
+    /// Wall time of the solver call, seconds (build/update + solve).
+    pub solve_time: f64,
+}
+
+impl MmaSubproblem {
+    /// Approximated objective `Σ_j p0_j/(U_j − x_j) + q0_j/(x_j − L_j) + r0`
+    /// (without the `z`, `y` terms), i.e. the MMA model of `f0` at `x`.
+    pub fn model_objective(&self, x: &[f64]) -> f64 {
+        self.r0
+            + (0..self.n)
+                .map(|j| self.p0[j] / (self.upp[j] - x[j]) + self.q0[j] / (x[j] - self.low[j]))
+                .sum::<f64>()
+    }
+
+    /// `out_i = Σ_j p_ij/(U_j − x_j) + q_ij/(x_j − L_j)` (left-hand sides of
+    /// the approximated constraints, before `− a_i z − y_i − b_i`).
+    pub fn model_constraints(&self, x: &[f64], out: &mut [f64]) {
+        for (i, o) in out.iter_mut().enumerate().take(self.m) {
+            let pr = &self.p[i * self.n..(i + 1) * self.n];
+            let qr = &self.q[i * self.n..(i + 1) * self.n];
+            *o = (0..self.n)
+                .map(|j| pr[j] / (self.upp[j] - x[j]) + qr[j] / (x[j] - self.low[j]))
+                .sum();
+        }
+    }
+
+    /// Residual of the subproblem's own KKT conditions at `(x, mult)`:
+    ///
+    /// ```text
+    ///   ∂ψ/∂x_j − ξ_j + η_j,            ψ = f̂0 + Σ_i λ_i f̂_i,
+    ///   c_i + d_i y_i − μ_i − λ_i,      a0 − ζ − aᵀλ,
+    ///   f̂_i(x) − a_i z − y_i + s_i − b_i,
+    ///   ξ_j (x_j − α_j),  η_j (β_j − x_j),  μ_i y_i,  ζ z,  λ_i s_i,
+    /// ```
+    ///
+    /// plus the violations of the sign conditions (x ∈ [α, β]; y, z, λ, ξ, η,
+    /// μ, ζ, s ≥ 0). This is Svanberg's `kktcheck` applied to the subproblem
+    /// itself, so it is zero exactly at the subproblem's optimum.
+    pub fn kkt_residual(&self, x: &[f64], mult: &MmaMultipliers) -> KktResidual {
+        let (n, m) = (self.n, self.m);
+        let mut acc = KktResidual::accumulator();
+        let neg = |v: f64| (-v).max(0.0);
+        for j in 0..n {
+            let ux = self.upp[j] - x[j];
+            let xl = x[j] - self.low[j];
+            let mut pj = self.p0[j];
+            let mut qj = self.q0[j];
+            for i in 0..m {
+                pj += mult.lambda[i] * self.p[i * n + j];
+                qj += mult.lambda[i] * self.q[i * n + j];
+            }
+            let dpsi = pj / (ux * ux) - qj / (xl * xl);
+            acc.push(dpsi - mult.xsi[j] + mult.eta[j]);
+            acc.push(mult.xsi[j] * (x[j] - self.alpha[j]));
+            acc.push(mult.eta[j] * (self.beta[j] - x[j]));
+            acc.push(neg(x[j] - self.alpha[j]));
+            acc.push(neg(self.beta[j] - x[j]));
+            acc.push(neg(mult.xsi[j]));
+            acc.push(neg(mult.eta[j]));
+        }
+        let mut fhat = vec![0.0; m];
+        self.model_constraints(x, &mut fhat);
+        let mut atl = 0.0;
+        for i in 0..m {
+            atl += self.a[i] * mult.lambda[i];
+            acc.push(self.c[i] + self.d[i] * mult.y[i] - mult.mu[i] - mult.lambda[i]);
+            acc.push(fhat[i] - self.a[i] * mult.z - mult.y[i] + mult.s[i] - self.b[i]);
+            acc.push(mult.mu[i] * mult.y[i]);
+            acc.push(mult.lambda[i] * mult.s[i]);
+            for v in [mult.y[i], mult.lambda[i], mult.mu[i], mult.s[i]] {
+                acc.push(neg(v));
+            }
+        }
+        acc.push(self.a0 - mult.zet - atl);
+        acc.push(mult.zet * mult.z);
+        acc.push(neg(mult.z));
+        acc.push(neg(mult.zet));
+        acc.finish()
+    }
+}

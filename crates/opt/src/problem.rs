@@ -1,0 +1,125 @@
+//! The illumination design problem: design variables ρ → filter → projection → illumination
+//! I → equilibrium → objective and area constraint, with exact gradients by the adjoint
+//! method and the chain rule through projection and filter (SPEC §2, docs/theory.md §8).
+
+use lce_fem::model::{ShellModel, ShellState};
+use lce_fem::sensitivity::illumination_gradient;
+use lce_fem::solver::{Equilibrium, Newton, NewtonSettings, SolveStatus};
+use lce_fem::FemError;
+
+use crate::filter::DensityFilter;
+use crate::objective::Objective;
+use crate::projection::HeavisideProjection;
+
+/// Everything an optimiser iteration needs from one design.
+#[derive(Debug, Clone)]
+pub struct DesignEvaluation {
+    pub objective: f64,
+    /// dJ/dρ
+    pub objective_gradient: Vec<f64>,
+    /// g = Σ I_e A_e / Σ A_e - S (feasible when ≤ 0)
+    pub constraint: f64,
+    /// dg/dρ
+    pub constraint_gradient: Vec<f64>,
+    pub illumination: Vec<f64>,
+    pub equilibrium: Equilibrium,
+}
+
+/// ρ → I = P(F(ρ)) with its filter, projection and the area weights.
+pub struct IlluminationProblem {
+    pub model: ShellModel,
+    pub objective: Objective,
+    pub filter: DensityFilter,
+    pub projection: HeavisideProjection,
+    /// Upper bound S of the illuminated area fraction.
+    pub fraction_max: f64,
+    pub newton: Newton,
+    area_weight: Vec<f64>,
+}
+
+impl IlluminationProblem {
+    pub fn new(
+        model: ShellModel,
+        objective: Objective,
+        filter: DensityFilter,
+        projection: HeavisideProjection,
+        fraction_max: f64,
+        settings: NewtonSettings,
+    ) -> Self {
+        let areas = model.mesh.cell_areas();
+        let total: f64 = areas.iter().sum();
+        let area_weight = areas.iter().map(|a| a / total).collect();
+        let newton = Newton::new(&model, settings);
+        IlluminationProblem {
+            model,
+            objective,
+            filter,
+            projection,
+            fraction_max,
+            newton,
+            area_weight,
+        }
+    }
+
+    /// Physical illumination I = P(F(ρ)) and the filtered field F(ρ).
+    pub fn illumination(&self, rho: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let mut filtered = vec![0.0; rho.len()];
+        self.filter.apply(rho, &mut filtered);
+        let mut level = vec![0.0; rho.len()];
+        self.projection.project(&filtered, &mut level);
+        (level, filtered)
+    }
+
+    /// Illuminated area fraction Σ I_e A_e / Σ A_e.
+    pub fn fraction(&self, level: &[f64]) -> f64 {
+        level
+            .iter()
+            .zip(&self.area_weight)
+            .map(|(l, w)| l * w)
+            .sum()
+    }
+
+    /// Chain rule back to ρ: dJ/dρ = Fᵀ (P'(F ρ) ⊙ dJ/dI).
+    pub fn pull_back(&self, filtered: &[f64], d_di: &[f64]) -> Vec<f64> {
+        let mut slope = vec![0.0; filtered.len()];
+        self.projection.derivative(filtered, &mut slope);
+        let through: Vec<f64> = d_di.iter().zip(&slope).map(|(g, s)| g * s).collect();
+        let mut out = vec![0.0; filtered.len()];
+        self.filter.apply_transpose(&through, &mut out);
+        out
+    }
+
+    /// Evaluate objective, constraint and both gradients at ρ, starting Newton from `start`
+    /// (load stepping from the flat state if None or if the warm start fails).
+    pub fn evaluate(
+        &mut self,
+        rho: &[f64],
+        start: Option<&ShellState>,
+    ) -> Result<DesignEvaluation, FemError> {
+        let (level, filtered) = self.illumination(rho);
+        let equilibrium = self.newton.solve(&self.model, &level, start, &mut |_| {})?;
+        let (objective, objective_gradient) = if equilibrium.status == SolveStatus::Converged {
+            let (j, dj_du) = self.objective.evaluate(&self.model, &equilibrium.state);
+            let dj_di = illumination_gradient(
+                &self.model,
+                &equilibrium.state,
+                &mut self.newton.linear,
+                1.0,
+                &dj_du,
+            )?;
+            (j, self.pull_back(&filtered, &dj_di))
+        } else {
+            (f64::NAN, vec![f64::NAN; rho.len()])
+        };
+        let constraint = self.fraction(&level) - self.fraction_max;
+        let constraint_gradient = self.pull_back(&filtered, &self.area_weight);
+        Ok(DesignEvaluation {
+            objective,
+            objective_gradient,
+            constraint,
+            constraint_gradient,
+            illumination: level,
+            equilibrium,
+        })
+    }
+}

@@ -1,0 +1,162 @@
+//! The Clarabel SOCP solution of MMA subproblems satisfies the subproblem's
+//! own KKT conditions (Svanberg's kktcheck applied to the subproblem:
+//! stationarity, complementarity, feasibility and sign conditions).
+#![allow(clippy::needless_range_loop)] // index loops mirror the equations
+
+use lce_opt::mma::{
+    solve_clarabel, ClarabelOptions, ClarabelWorkspace, MmaSettings, MmaState, MmaSubproblem,
+};
+use rand::{rngs::StdRng, Rng, SeedableRng};
+
+/// A subproblem built by MMA's own rules from random data at iteration
+/// `k` (k ≥ 3 exercises the asymptote update), mimicking a topology step:
+/// x ∈ (0, 1), negative objective gradient, a volume-like constraint with
+/// positive gradient, further constraints with mixed signs.
+fn random_subproblem(
+    n: usize,
+    m: usize,
+    k: usize,
+    settings: &MmaSettings,
+    seed: u64,
+) -> MmaSubproblem {
+    let mut r = StdRng::seed_from_u64(seed);
+    let nf = n as f64;
+    let mut st = MmaState::new(n, m);
+    let xmin = vec![0.0; n];
+    let xmax = vec![1.0; n];
+    let mut sub = None;
+    let mut x: Vec<f64> = (0..n).map(|_| 0.1 + 0.8 * r.random::<f64>()).collect();
+    for _ in 0..k {
+        let df0: Vec<f64> = (0..n).map(|_| -(r.random::<f64>() + 0.05) / nf).collect();
+        let mut dg = Vec::new();
+        for i in 0..m {
+            for _ in 0..n {
+                dg.push(if i == 0 {
+                    1.0 / nf
+                } else {
+                    (r.random::<f64>() - 0.5) / nf
+                });
+            }
+        }
+        let g: Vec<f64> = (0..m)
+            .map(|i| {
+                if i == 0 {
+                    0.01
+                } else {
+                    0.02 * (r.random::<f64>() - 0.5)
+                }
+            })
+            .collect();
+        let s = st
+            .subproblem(settings, &x, &xmin, &xmax, 1.0, &df0, &g, &dg)
+            .unwrap();
+        // advance the history as `update` would, with a perturbed iterate
+        st.x_old2 = st.x_old1.clone();
+        st.x_old1 = x.clone();
+        st.iteration += 1;
+        for xj in x.iter_mut() {
+            *xj = (*xj + 0.05 * (r.random::<f64>() - 0.5)).clamp(0.0, 1.0);
+        }
+        sub = Some(s);
+    }
+    sub.unwrap()
+}
+
+fn cases() -> Vec<(&'static str, MmaSubproblem)> {
+    let mut out = Vec::new();
+    for (m, k, seed) in [(1, 1, 1), (1, 4, 2), (3, 1, 3), (3, 5, 4), (5, 3, 5)] {
+        out.push((
+            "standard",
+            random_subproblem(300, m, k, &MmaSettings::new(m), seed),
+        ));
+    }
+    // min–max settings: a_i = 1, d_i = 0 for the first two of three
+    let s = MmaSettings::min_max(2, 3, 1000.0);
+    out.push(("min-max", random_subproblem(300, 3, 4, &s, 6)));
+    out
+}
+
+#[test]
+fn clarabel_solution_satisfies_subproblem_kkt() {
+    for (name, sub) in cases() {
+        let mut ws = ClarabelWorkspace::default();
+        let sol = solve_clarabel(&sub, &ClarabelOptions::default(), &mut ws).unwrap();
+        let r = sub.kkt_residual(&sol.x, &sol.mult);
+        eprintln!(
+            "{name} m={}: status {}, {} ipm iterations, subproblem KKT ‖r‖₂ = {:.2e}, ‖r‖∞ = {:.2e}, λ = {:?}",
+            sub.m, sol.status, sol.iterations, r.norm2, r.max, sol.mult.lambda
+        );
+        assert!(sol.status.ends_with("+polished"), "{}", sol.status);
+        assert!(r.norm2 < 1e-6, "{name}: KKT residual {}", r.norm2);
+        // the unpolished interior-point solution at a tight tolerance:
+        // multipliers agree with the polished ones, x only to ~1e-3 (see the
+        // `polish` module docs)
+        let raw_opts = ClarabelOptions {
+            polish: false,
+            tol_gap_abs: 1e-9,
+            tol_gap_rel: 1e-9,
+            tol_feas: 1e-9,
+            tol_ktratio: 1e-7,
+            ..ClarabelOptions::default()
+        };
+        let raw = solve_clarabel(&sub, &raw_opts, &mut ClarabelWorkspace::default()).unwrap();
+        let rr = sub.kkt_residual(&raw.x, &raw.mult);
+        let dx = raw
+            .x
+            .iter()
+            .zip(&sol.x)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        let dl = raw
+            .mult
+            .lambda
+            .iter()
+            .zip(&sol.mult.lambda)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        let lmax = sol.mult.lambda.iter().fold(1.0f64, |a, b| a.max(*b));
+        eprintln!(
+            "    raw Clarabel at 1e-9: status {}, KKT ‖r‖₂ = {:.2e}, max|Δx| = {dx:.2e}, max|Δλ| = {dl:.2e}",
+            raw.status, rr.norm2
+        );
+        assert!(dx < 1e-3, "{name}: raw x differs by {dx}");
+        assert!(dl < 1e-4 * lmax, "{name}: raw λ differs by {dl}");
+        // the polished point is optimal: no worse objective than the raw one
+        // at equal feasibility
+        let obj = |x: &[f64], m: &lce_opt::mma::MmaMultipliers| {
+            sub.model_objective(x)
+                + sub.a0 * m.z
+                + (0..sub.m)
+                    .map(|i| sub.c[i] * m.y[i] + 0.5 * sub.d[i] * m.y[i] * m.y[i])
+                    .sum::<f64>()
+        };
+        assert!(obj(&sol.x, &sol.mult) <= obj(&raw.x, &raw.mult) + 1e-9);
+    }
+}
+
+#[test]
+fn reused_solver_matches_fresh_build() {
+    let settings = MmaSettings::new(3);
+    let subs: Vec<MmaSubproblem> = (0..4)
+        .map(|k| random_subproblem(200, 3, k + 1, &settings, 10 + k as u64))
+        .collect();
+    let mut ws = ClarabelWorkspace::default();
+    for sub in &subs {
+        let reused = solve_clarabel(sub, &ClarabelOptions::default(), &mut ws).unwrap();
+        let fresh = solve_clarabel(
+            sub,
+            &ClarabelOptions::default(),
+            &mut ClarabelWorkspace::default(),
+        )
+        .unwrap();
+        let dx = reused
+            .x
+            .iter()
+            .zip(&fresh.x)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(dx < 1e-10, "reused vs fresh: max |Δx| = {dx}");
+    }
+    assert_eq!(ws.builds, 1);
+    assert_eq!(ws.updates, 3);
+}
