@@ -5,5 +5,7 @@ pub mod atomic;
 pub mod build;
 pub mod design;
 pub mod gradcheck;
+pub mod optimise;
+pub mod output;
 pub mod render;
 pub mod vtu;

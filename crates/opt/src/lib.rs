@@ -18,6 +18,7 @@
 // Index loops mirror the subscripted equations in the docs.
 #![allow(clippy::needless_range_loop)]
 
+pub mod driver;
 pub mod filter;
 pub mod mma;
 pub mod objective;

@@ -23,6 +23,8 @@ pub struct DesignEvaluation {
     pub constraint_gradient: Vec<f64>,
     pub illumination: Vec<f64>,
     pub equilibrium: Equilibrium,
+    /// Wall time of the adjoint solve and gradient assembly, seconds.
+    pub adjoint_s: f64,
 }
 
 /// ρ → I = P(F(ρ)) with its filter, projection and the area weights.
@@ -98,6 +100,7 @@ impl IlluminationProblem {
     ) -> Result<DesignEvaluation, FemError> {
         let (level, filtered) = self.illumination(rho);
         let equilibrium = self.newton.solve(&self.model, &level, start, &mut |_| {})?;
+        let t_adj = std::time::Instant::now();
         let (objective, objective_gradient) = if equilibrium.status == SolveStatus::Converged {
             let (j, dj_du) = self.objective.evaluate(&self.model, &equilibrium.state);
             let dj_di = illumination_gradient(
@@ -113,7 +116,9 @@ impl IlluminationProblem {
         };
         let constraint = self.fraction(&level) - self.fraction_max;
         let constraint_gradient = self.pull_back(&filtered, &self.area_weight);
+        let adjoint_s = t_adj.elapsed().as_secs_f64();
         Ok(DesignEvaluation {
+            adjoint_s,
             objective,
             objective_gradient,
             constraint,

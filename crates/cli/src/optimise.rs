@@ -1,0 +1,246 @@
+//! `lce-design optimise`: find the illumination pattern of a design (SPEC §2, §5).
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{anyhow, Context};
+use indicatif::{ProgressBar, ProgressStyle};
+use lce_opt::driver::{self, DriverSettings, DriverState, IterationLog, Method, StopReason};
+use lce_opt::projection::Continuation;
+use serde_json::json;
+
+use crate::design::{self, OptimizerMethod};
+use crate::gradcheck::{problem, CommandError};
+use crate::{atomic, output, render};
+
+fn failed(e: impl std::fmt::Display) -> CommandError {
+    CommandError {
+        code: 1,
+        error: anyhow!("{e}"),
+    }
+}
+
+/// Continuation schedule for a design: β = 1, 2, 4, … up to `beta_max`, at least 10 and at
+/// most max_iterations/(levels + 2) iterations per level, stepping early once the design
+/// change falls below 0.01.
+pub fn continuation(beta_max: f64, max_iterations: usize) -> Continuation {
+    let levels = beta_max.max(1.0).log2().ceil() as usize;
+    Continuation {
+        beta_start: 1.0,
+        beta_max,
+        factor: 2.0,
+        min_interval: 10,
+        change_tol: 1e-2,
+        max_interval: (max_iterations / (levels + 2)).max(10),
+    }
+}
+
+pub fn run(path: &Path, out: Option<PathBuf>) -> Result<u8, CommandError> {
+    let t0 = Instant::now();
+    let d = design::load_design(path)?;
+    if !d.illumination.is_optimise() {
+        return Err(CommandError {
+            code: 2,
+            error: anyhow!(
+                "{}: field 'illumination.kind': optimise needs kind 'optimise' (got '{}'); use simulate for a fixed pattern",
+                path.display(),
+                d.illumination.kind_name()
+            ),
+        });
+    }
+    let opt = d.optimizer.clone().ok_or_else(|| CommandError {
+        code: 2,
+        error: anyhow!(
+            "{}: field 'optimizer': required for optimise",
+            path.display()
+        ),
+    })?;
+    let beta_max = d
+        .filter
+        .as_ref()
+        .map(|f| f.projection.beta_max)
+        .unwrap_or(16.0);
+    let mut pb = problem(path, &d, 1.0)?;
+    let built = crate::build::build(&d).map_err(failed)?;
+    let dir = out.unwrap_or_else(|| PathBuf::from("out").join(&d.name));
+    std::fs::create_dir_all(&dir)
+        .with_context(|| format!("cannot create {}", dir.display()))
+        .map_err(failed)?;
+    let settings = DriverSettings {
+        method: match opt.method {
+            OptimizerMethod::Mma => Method::Mma,
+            OptimizerMethod::Oc => Method::Oc,
+        },
+        max_iterations: opt.max_iterations,
+        tolerance: opt.tolerance,
+        move_limit: opt.move_limit,
+        continuation: continuation(beta_max, opt.max_iterations),
+    };
+    let n = pb.model.n_cells();
+    let mut state = DriverState::new(vec![pb.fraction_max; n], 1.0);
+    eprintln!(
+        "{}: {} cells, {} equations, {:?}, at most {} iterations, beta 1 -> {beta_max}",
+        d.name, n, pb.model.n_equations, settings.method, settings.max_iterations
+    );
+    let bar = std::io::stderr().is_terminal().then(|| {
+        let b = ProgressBar::new(settings.max_iterations as u64);
+        b.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} {msg}").expect("template"));
+        b
+    });
+    let mut history: Vec<IterationLog> = Vec::new();
+    let stop = driver::optimise(&mut pb, &settings, &mut state, &mut |log, _| {
+        let line = format!(
+            "it {:4}  J {:.6e}  g {:+.3e}  change {:.3e}  nd {:.3}  beta {:>4}  {:.2}s",
+            log.iteration,
+            log.objective,
+            log.constraint,
+            log.change,
+            log.non_discreteness,
+            log.beta,
+            log.seconds
+        );
+        match &bar {
+            Some(b) => {
+                b.set_position(log.iteration as u64);
+                b.println(&line);
+            }
+            None => eprintln!("{line}"),
+        }
+        history.push(log.clone());
+        true
+    })
+    .map_err(failed)?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    // the reported design: one more evaluation at the final ρ
+    let final_ev = pb
+        .evaluate(&state.rho, state.warm_start.as_ref())
+        .map_err(failed)?;
+    let energies = pb.newton.assembler.element_energies().to_vec();
+    let (status, code) = match &stop {
+        StopReason::Converged => ("converged", 0),
+        StopReason::MaxIterations => ("max_iterations", 0),
+        StopReason::SolveFailed { .. } => ("solve_failed", 1),
+    };
+    let sum = |f: fn(&IterationLog) -> f64| history.iter().map(f).sum::<f64>();
+    let timing = json!({
+        "total_s": t0.elapsed().as_secs_f64(),
+        "fem_s": sum(|l| l.fem_s),
+        "adjoint_s": sum(|l| l.adjoint_s),
+        "update_s": sum(|l| l.update_s),
+    });
+    let mut extra = json!({
+        "objective": final_ev.objective,
+        "objective_reported": pb.objective.reported(final_ev.objective),
+        "iterations": state.iteration,
+        "beta": state.beta,
+        "status": status,
+        "stop": format!("{stop:?}"),
+    });
+    if let StopReason::SolveFailed {
+        last_load_factor,
+        message,
+    } = &stop
+    {
+        extra["last_load_factor"] = json!(last_load_factor);
+        extra["message"] = json!(message);
+    }
+    output::write_outputs(
+        &d,
+        &built,
+        &final_ev.illumination,
+        &final_ev.equilibrium,
+        &energies,
+        &dir,
+        "optimise",
+        timing,
+        Some(extra),
+    )
+    .map_err(failed)?;
+    write_pattern(&pb.model.mesh, &final_ev.illumination, &dir).map_err(failed)?;
+    write_history(&history, &dir).map_err(failed)?;
+    eprintln!(
+        "{status} after {} iterations; results in {}",
+        state.iteration,
+        dir.display()
+    );
+    Ok(code)
+}
+
+/// pattern.csv (element, centroid x, y, level) and pattern.png.
+pub fn write_pattern(mesh: &lce_fem::mesh::Mesh, level: &[f64], dir: &Path) -> anyhow::Result<()> {
+    let c = mesh.cell_centroids();
+    let c2: Vec<[f64; 2]> = c.iter().map(|p| [p[0], p[1]]).collect();
+    design::write_pattern_csv(&dir.join("pattern.csv"), &c2, level)?;
+    let polygons: Vec<Vec<[f64; 2]>> = mesh
+        .cells
+        .iter()
+        .map(|cell| {
+            cell.iter()
+                .map(|&n| [mesh.nodes[n][0], mesh.nodes[n][1]])
+                .collect()
+        })
+        .collect();
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in &mesh.nodes {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    let w = 1600u32;
+    let aspect = (hi[1] - lo[1]) / (hi[0] - lo[0]).max(1e-12);
+    let h = ((w as f64 * aspect) as u32).clamp(200, 1600);
+    render::pattern_png(
+        &dir.join("pattern.png"),
+        &polygons,
+        level,
+        [lo[0], lo[1], hi[0], hi[1]],
+        0.0,
+        "",
+        render::PatternScale::Size(w, h + 120),
+    )?;
+    Ok(())
+}
+
+/// history.csv and history.png.
+pub fn write_history(history: &[IterationLog], dir: &Path) -> anyhow::Result<()> {
+    let mut csv = String::from("iteration,objective,constraint,change,non_discreteness,beta,kkt_residual,newton_iterations,seconds\n");
+    for l in history {
+        csv.push_str(&format!(
+            "{},{:e},{:e},{:e},{:e},{},{:e},{},{:e}\n",
+            l.iteration,
+            l.objective,
+            l.constraint,
+            l.change,
+            l.non_discreteness,
+            l.beta,
+            l.kkt_residual,
+            l.newton_iterations,
+            l.seconds
+        ));
+    }
+    atomic::write_atomic(&dir.join("history.csv"), csv.as_bytes())?;
+    if history.is_empty() {
+        return Ok(());
+    }
+    let col = |f: fn(&IterationLog) -> f64| history.iter().map(f).collect::<Vec<f64>>();
+    let (it, obj, con, ch) = (
+        col(|l| l.iteration as f64),
+        col(|l| l.objective),
+        col(|l| l.constraint),
+        col(|l| l.change),
+    );
+    render::history_png(
+        &dir.join("history.png"),
+        &[
+            ("iteration", &it),
+            ("objective", &obj),
+            ("constraint", &con),
+            ("change", &ch),
+        ],
+    )?;
+    Ok(())
+}

@@ -1,0 +1,220 @@
+//! The optimisation loop (SPEC §2), readable in one screen like top88's:
+//! ρ → filter → projection → equilibrium → objective and constraint → adjoint → MMA or OC
+//! update → log, with β continuation, stopping on design and objective change or the
+//! iteration limit.
+
+use std::time::Instant;
+
+use lce_fem::model::ShellState;
+use lce_fem::solver::SolveStatus;
+use lce_fem::FemError;
+
+use crate::mma::{MmaSettings, MmaState};
+use crate::oc::{oc_update, OcSettings};
+use crate::problem::IlluminationProblem;
+use crate::projection::{Continuation, HeavisideProjection};
+use crate::OptError;
+
+/// Which update rule.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    Mma,
+    Oc,
+}
+
+/// Driver settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DriverSettings {
+    pub method: Method,
+    pub max_iterations: usize,
+    /// Stop when max |Δρ| < tolerance and the relative objective change < tolerance, at
+    /// the final β.
+    pub tolerance: f64,
+    pub move_limit: f64,
+    pub continuation: Continuation,
+}
+
+/// One line of the optimisation history.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IterationLog {
+    pub iteration: usize,
+    pub objective: f64,
+    /// Illuminated fraction minus its limit (feasible ≤ 0).
+    pub constraint: f64,
+    pub change: f64,
+    pub non_discreteness: f64,
+    pub beta: f64,
+    pub kkt_residual: f64,
+    pub newton_iterations: usize,
+    pub seconds: f64,
+    pub fem_s: f64,
+    pub adjoint_s: f64,
+    pub update_s: f64,
+}
+
+/// Why the loop stopped.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StopReason {
+    Converged,
+    MaxIterations,
+    SolveFailed {
+        last_load_factor: f64,
+        message: String,
+    },
+}
+
+/// Continuation and optimiser state: everything a resumed run needs.
+#[derive(Debug, Clone)]
+pub struct DriverState {
+    pub rho: Vec<f64>,
+    pub beta: f64,
+    pub iterations_at_beta: usize,
+    pub iteration: usize,
+    pub mma: MmaState,
+    pub last_objective: Option<f64>,
+    /// Objective scale fixed at the first iteration (MMA works with f0 / scale).
+    pub objective_scale: f64,
+    pub warm_start: Option<ShellState>,
+}
+
+impl DriverState {
+    pub fn new(rho0: Vec<f64>, beta_start: f64) -> Self {
+        let n = rho0.len();
+        DriverState {
+            rho: rho0,
+            beta: beta_start,
+            iterations_at_beta: 0,
+            iteration: 0,
+            mma: MmaState::new(n, 1),
+            last_objective: None,
+            objective_scale: 0.0,
+            warm_start: None,
+        }
+    }
+}
+
+/// Errors of the driver.
+#[derive(Debug, thiserror::Error)]
+pub enum DriverError {
+    #[error(transparent)]
+    Fem(#[from] FemError),
+    #[error(transparent)]
+    Opt(#[from] OptError),
+}
+
+fn non_discreteness(level: &[f64]) -> f64 {
+    4.0 / level.len().max(1) as f64 * level.iter().map(|l| l * (1.0 - l)).sum::<f64>()
+}
+
+/// Run the loop from `state` until a stop criterion; `on_iteration` sees every line and may
+/// ask to stop early (return false), e.g. for checkpoints or a user interrupt.
+pub fn optimise(
+    problem: &mut IlluminationProblem,
+    settings: &DriverSettings,
+    state: &mut DriverState,
+    on_iteration: &mut dyn FnMut(&IterationLog, &DriverState) -> bool,
+) -> Result<StopReason, DriverError> {
+    let n = state.rho.len();
+    let (xmin, xmax) = (vec![0.0; n], vec![1.0; n]);
+    let mut mma = MmaSettings::new(1);
+    mma.move_limit = settings.move_limit;
+    let oc = OcSettings {
+        move_limit: settings.move_limit,
+        ..Default::default()
+    };
+    while state.iteration < settings.max_iterations {
+        let t0 = Instant::now();
+        problem.projection = HeavisideProjection::new(problem.projection.eta, state.beta)?;
+        let ev = problem.evaluate(&state.rho, state.warm_start.as_ref())?;
+        let t_eval = t0.elapsed().as_secs_f64();
+        if let SolveStatus::Failed {
+            last_load_factor,
+            reason,
+        } = &ev.equilibrium.status
+        {
+            return Ok(StopReason::SolveFailed {
+                last_load_factor: *last_load_factor,
+                message: reason.clone(),
+            });
+        }
+        state.warm_start = Some(ev.equilibrium.state.clone());
+        if state.objective_scale == 0.0 {
+            state.objective_scale = ev.objective.abs().max(1e-12) / 10.0;
+        }
+        // update
+        let t1 = Instant::now();
+        let old = state.rho.clone();
+        let s = state.objective_scale;
+        let df0: Vec<f64> = ev.objective_gradient.iter().map(|g| g / s).collect();
+        let fmax = problem.fraction_max;
+        let g = [ev.constraint / fmax];
+        let dg: Vec<f64> = ev.constraint_gradient.iter().map(|g| g / fmax).collect();
+        let kkt = match settings.method {
+            Method::Mma => {
+                let step = state.mma.update(
+                    &mma,
+                    &mut state.rho,
+                    &xmin,
+                    &xmax,
+                    ev.objective / s,
+                    &df0,
+                    &g,
+                    &dg,
+                )?;
+                step.kkt_residual
+            }
+            Method::Oc => {
+                // linearised constraint Σ dg_e ρ_e ≤ Σ dg_e ρ_e,k - g_k
+                let v = dg.clone();
+                let limit = v.iter().zip(&state.rho).map(|(a, b)| a * b).sum::<f64>() - g[0];
+                oc_update(&oc, &mut state.rho, &xmin, &xmax, &df0, &v, limit)?;
+                f64::NAN
+            }
+        };
+        let update_s = t1.elapsed().as_secs_f64();
+        let change = state
+            .rho
+            .iter()
+            .zip(&old)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        let rel_obj = state
+            .last_objective
+            .map(|j| (ev.objective - j).abs() / j.abs().max(1e-12))
+            .unwrap_or(f64::INFINITY);
+        state.last_objective = Some(ev.objective);
+        state.iteration += 1;
+        state.iterations_at_beta += 1;
+        let log = IterationLog {
+            iteration: state.iteration,
+            objective: ev.objective,
+            constraint: ev.constraint,
+            change,
+            non_discreteness: non_discreteness(&ev.illumination),
+            beta: state.beta,
+            kkt_residual: kkt,
+            newton_iterations: ev.equilibrium.iterations,
+            seconds: t0.elapsed().as_secs_f64(),
+            fem_s: t_eval - ev.adjoint_s,
+            adjoint_s: ev.adjoint_s,
+            update_s,
+        };
+        let at_final_beta = settings.continuation.next_beta(state.beta).is_none();
+        if at_final_beta && change < settings.tolerance && rel_obj < settings.tolerance {
+            on_iteration(&log, state);
+            return Ok(StopReason::Converged);
+        }
+        if settings
+            .continuation
+            .should_raise(state.iterations_at_beta, change)
+        {
+            if let Some(b) = settings.continuation.next_beta(state.beta) {
+                state.beta = b;
+                state.iterations_at_beta = 0;
+            }
+        }
+        if !on_iteration(&log, state) {
+            break;
+        }
+    }
+    Ok(StopReason::MaxIterations)
+}
