@@ -120,7 +120,7 @@ pub fn run(path: &Path, out: Option<PathBuf>) -> Result<u8, CommandError> {
         .map_err(failed)?;
     let energies = pb.newton.assembler.element_energies().to_vec();
     let (status, code) = match &stop {
-        StopReason::Converged => ("converged", 0),
+        StopReason::Converged { .. } => ("converged", 0),
         StopReason::MaxIterations => ("max_iterations", 0),
         StopReason::SolveFailed { .. } => ("solve_failed", 1),
     };
@@ -137,7 +137,11 @@ pub fn run(path: &Path, out: Option<PathBuf>) -> Result<u8, CommandError> {
         "iterations": state.iteration,
         "beta": state.beta,
         "status": status,
-        "stop": format!("{stop:?}"),
+        "stop": match &stop {
+            StopReason::Converged { criterion } => format!("{criterion} below optimizer.tolerance"),
+            StopReason::MaxIterations => "iteration limit".to_string(),
+            StopReason::SolveFailed { .. } => "equilibrium solve failed".to_string(),
+        },
     });
     if let StopReason::SolveFailed {
         last_load_factor,

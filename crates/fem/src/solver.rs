@@ -91,6 +91,12 @@ pub struct Newton {
     pub time_assembly: Duration,
     /// Residual norm below which round-off dominates: 4 ε |X|max √(Σ_e |K̄_e|²).
     pub noise_floor: f64,
+    /// Use the current factorisation for the first iteration of the next warm-started
+    /// solve: set when the start state is the equilibrium whose tangent was factorised last
+    /// (the previous design), so that the first step is a predictor with the equilibrated
+    /// tangent instead of one carrying the not-yet-relaxed eigenstress of the new pattern.
+    pub reuse_factorisation: bool,
+    reuse_first: bool,
 }
 
 impl Newton {
@@ -123,6 +129,8 @@ impl Newton {
             settings,
             time_assembly: Duration::ZERO,
             noise_floor: 4.0 * f64::EPSILON * xmax.max(model.mesh.element_size) * kscale,
+            reuse_factorisation: false,
+            reuse_first: false,
         }
     }
 
@@ -168,8 +176,10 @@ impl Newton {
         }
         let f_ref = self.reference_force(model, illumination).max(1e-300);
         self.time_assembly = Duration::ZERO;
+        let reuse = std::mem::take(&mut self.reuse_factorisation) && self.linear.is_factorized();
         if let Some(s0) = start {
             let mut state = s0.clone();
+            self.reuse_first = reuse;
             let (ok, residuals) =
                 self.newton_at(model, illumination, &mut state, 1.0, f_ref, None, false)?;
             log(&StepLog {
@@ -308,7 +318,11 @@ impl Newton {
         let mut last_energy = f64::INFINITY;
         for it in 0..=s.max_iterations {
             let t = Instant::now();
+            let reuse_first = std::mem::take(&mut self.reuse_first);
             let ev = match predictor_lambda {
+                _ if it == 0 && reuse_first => self
+                    .assembler
+                    .evaluate(model, state, &scales, lambda, false),
                 Some(l0) if it == 0 => {
                     let s0 = model.element_scales(illumination, l0);
                     self.assembler.evaluate(model, state, &s0, l0, true);
@@ -323,9 +337,11 @@ impl Newton {
             if !rn.is_finite() {
                 return Ok((false, residuals));
             }
-            self.linear.factorize_tangent(&self.assembler)?;
+            if !(it == 0 && reuse_first) {
+                self.linear.factorize_tangent(&self.assembler)?;
+            }
             let energy_ok = last_energy <= s.tolerance * energy0.unwrap_or(f64::INFINITY);
-            let fresh_tangent = it > 0 || predictor_lambda.is_none();
+            let fresh_tangent = it > 0 || (predictor_lambda.is_none() && !reuse_first);
             // reference: the applied load, floored by the element force scale so that the
             // tolerance never asks for less than the round-off of the assembly
             let reference = reference.max(ev.element_force_norm);

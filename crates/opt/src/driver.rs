@@ -27,8 +27,8 @@ pub enum Method {
 pub struct DriverSettings {
     pub method: Method,
     pub max_iterations: usize,
-    /// Stop when max |Δρ| < tolerance and the relative objective change < tolerance, at
-    /// the final β.
+    /// Stop when max |Δρ| < tolerance or the relative objective change < tolerance, at the
+    /// final β.
     pub tolerance: f64,
     pub move_limit: f64,
     pub continuation: Continuation,
@@ -55,7 +55,11 @@ pub struct IterationLog {
 /// Why the loop stopped.
 #[derive(Debug, Clone, PartialEq)]
 pub enum StopReason {
-    Converged,
+    /// At the final β (after at least `min_interval` iterations there): the design change or
+    /// the relative objective change fell below the tolerance (`criterion` says which).
+    Converged {
+        criterion: &'static str,
+    },
     MaxIterations,
     SolveFailed {
         last_load_factor: f64,
@@ -177,9 +181,11 @@ pub fn optimise(
             .iter()
             .zip(&old)
             .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        // objective change relative to the initial objective (10 × objective_scale), so that
+        // an objective that tends to zero (a reachable target) still stops
         let rel_obj = state
             .last_objective
-            .map(|j| (ev.objective - j).abs() / j.abs().max(1e-12))
+            .map(|j| (ev.objective - j).abs() / (10.0 * state.objective_scale))
             .unwrap_or(f64::INFINITY);
         state.last_objective = Some(ev.objective);
         state.iteration += 1;
@@ -198,10 +204,18 @@ pub fn optimise(
             adjoint_s: ev.adjoint_s,
             update_s,
         };
-        let at_final_beta = settings.continuation.next_beta(state.beta).is_none();
-        if at_final_beta && change < settings.tolerance && rel_obj < settings.tolerance {
+        let settled = settings.continuation.next_beta(state.beta).is_none()
+            && state.iterations_at_beta >= settings.continuation.min_interval;
+        let criterion = if change < settings.tolerance {
+            Some("design change")
+        } else if rel_obj < settings.tolerance {
+            Some("objective change")
+        } else {
+            None
+        };
+        if let (true, Some(criterion)) = (settled, criterion) {
             on_iteration(&log, state);
-            return Ok(StopReason::Converged);
+            return Ok(StopReason::Converged { criterion });
         }
         if settings
             .continuation

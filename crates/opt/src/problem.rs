@@ -99,6 +99,7 @@ impl IlluminationProblem {
         start: Option<&ShellState>,
     ) -> Result<DesignEvaluation, FemError> {
         let (level, filtered) = self.illumination(rho);
+        self.newton.reuse_factorisation = start.is_some();
         let equilibrium = self.newton.solve(&self.model, &level, start, &mut |_| {})?;
         let t_adj = std::time::Instant::now();
         let (objective, objective_gradient) = if equilibrium.status == SolveStatus::Converged {
