@@ -145,6 +145,7 @@ pub fn run(
         return Err(bad(path, "--step", "must be in (0, 0.1)"));
     }
     let mut pb = problem(path, &d, beta)?;
+    pb.warm_predictor = false;
     let n = pb.model.n_cells();
     let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
     let rho: Vec<f64> = (0..n).map(|_| rng.random_range(0.3..0.7)).collect();

@@ -246,3 +246,73 @@ fn rigid_motion_restraint_check() {
         kind: SupportKind::Pinned
     }]));
 }
+
+#[test]
+fn assembled_energy_and_force_are_objective() {
+    // no supports: every DOF is an equation, so the full internal force is visible
+    let mesh = Mesh::rectangle(10.0, 3.0, 4, 2, CellKind::Tri);
+    let model = ShellModel::new(
+        mesh,
+        0.5,
+        Material {
+            young: 100.0,
+            poisson: 0.3,
+        },
+        Actuation {
+            strain_parallel: -0.05,
+            strain_perpendicular: 0.02,
+            profile: PenetrationProfile::Exponential {
+                penetration_depth: 0.1,
+            },
+        },
+        30.0,
+        &[],
+        &[],
+    )
+    .unwrap();
+    let mut rng = rand::rngs::StdRng::seed_from_u64(9);
+    let state = deformed(&model, &mut rng);
+    let illum: Vec<f64> = (0..model.n_cells())
+        .map(|_| rng.random_range(0.0..1.0))
+        .collect();
+    let scales = model.element_scales(&illum, 1.0);
+    let mut asm = Assembler::new(&model);
+    let base = asm.evaluate(&model, &state, &scales, 1.0, false);
+    for (axis, angle) in [
+        (Vector3::new(0.2, -0.9, 0.4), 2.1),
+        (Vector3::new(0.0, 0.0, 1.0), std::f64::consts::PI),
+        (Vector3::new(1.0, 0.0, 0.0), std::f64::consts::PI),
+    ] {
+        let q = exp_so3(&(axis.normalize() * angle));
+        let t = Vector3::new(4.0, -7.0, 1.5);
+        let mut moved = state.clone();
+        for n in 0..moved.positions.len() {
+            moved.positions[n] = q * state.positions[n] + t;
+            moved.rotations[n] = q * state.rotations[n];
+        }
+        let ev = asm.evaluate(&model, &moved, &scales, 1.0, false);
+        assert!(
+            (ev.energy - base.energy).abs() <= 1e-10 * base.energy.abs(),
+            "energy"
+        );
+        let fnorm = base.residual.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let mut err: f64 = 0.0;
+        for b in 0..base.residual.len() / 3 {
+            let f = Vector3::new(
+                base.residual[3 * b],
+                base.residual[3 * b + 1],
+                base.residual[3 * b + 2],
+            );
+            let g = Vector3::new(
+                ev.residual[3 * b],
+                ev.residual[3 * b + 1],
+                ev.residual[3 * b + 2],
+            );
+            err = err.max((g - q * f).norm());
+        }
+        assert!(
+            err <= 1e-10 * fnorm,
+            "force not rotated: {err:e} vs {fnorm:e}"
+        );
+    }
+}

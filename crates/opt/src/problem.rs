@@ -36,6 +36,11 @@ pub struct IlluminationProblem {
     /// Upper bound S of the illuminated area fraction.
     pub fraction_max: f64,
     pub newton: Newton,
+    /// Start warm-started solves with the last factorisation (the previous design's
+    /// equilibrium tangent). Off for finite-difference checks, whose perturbed solves must
+    /// converge as tightly as the reference solve (a predictor step with a stale tangent
+    /// ends the iterations nearer the tolerance).
+    pub warm_predictor: bool,
     area_weight: Vec<f64>,
 }
 
@@ -59,6 +64,7 @@ impl IlluminationProblem {
             projection,
             fraction_max,
             newton,
+            warm_predictor: true,
             area_weight,
         }
     }
@@ -99,7 +105,7 @@ impl IlluminationProblem {
         start: Option<&ShellState>,
     ) -> Result<DesignEvaluation, FemError> {
         let (level, filtered) = self.illumination(rho);
-        self.newton.reuse_factorisation = start.is_some();
+        self.newton.reuse_factorisation = start.is_some() && self.warm_predictor;
         let equilibrium = self.newton.solve(&self.model, &level, start, &mut |_| {})?;
         let t_adj = std::time::Instant::now();
         let (objective, objective_gradient) = if equilibrium.status == SolveStatus::Converged {
