@@ -3,6 +3,7 @@
 
 pub mod atomic;
 pub mod build;
+pub mod checkpoint;
 pub mod design;
 pub mod gradcheck;
 pub mod optimise;

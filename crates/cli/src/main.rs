@@ -37,10 +37,21 @@ enum Command {
     /// Optimise the illumination pattern of a design (`optimize` is accepted too).
     #[command(alias = "optimize")]
     Optimise {
-        design: PathBuf,
+        /// The design file (not needed with --resume).
+        #[arg(required_unless_present = "resume")]
+        design: Option<PathBuf>,
         /// Output folder (default out/<design name>/).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Continue the stopped run whose checkpoint.json is in this folder.
+        #[arg(long, conflicts_with = "out")]
+        resume: Option<PathBuf>,
+        /// Write checkpoint.json every N iterations (0: never).
+        #[arg(long, default_value_t = 10)]
+        checkpoint_every: usize,
+        /// Stop after this many iterations, leaving a checkpoint to resume from.
+        #[arg(long)]
+        stop_after: Option<usize>,
     },
     /// Validate a design file and print what it describes.
     Check { design: PathBuf },
@@ -93,7 +104,20 @@ fn main() -> ExitCode {
             out,
         } => simulate(&design, pattern.as_deref(), out),
         Command::Check { design } => check(&design),
-        Command::Optimise { design, out } => optimise::run(&design, out).map_err(|e| Failure {
+        Command::Optimise {
+            design,
+            out,
+            resume,
+            checkpoint_every,
+            stop_after,
+        } => optimise::run(optimise::OptimiseArgs {
+            design,
+            out,
+            resume,
+            checkpoint_every,
+            stop_after,
+        })
+        .map_err(|e| Failure {
             code: e.code,
             error: e.error,
         }),

@@ -36,9 +36,45 @@ pub fn continuation(beta_max: f64, max_iterations: usize) -> Continuation {
     }
 }
 
-pub fn run(path: &Path, out: Option<PathBuf>) -> Result<u8, CommandError> {
+/// Command-line options of `optimise`.
+pub struct OptimiseArgs {
+    pub design: Option<PathBuf>,
+    pub out: Option<PathBuf>,
+    /// Continue the run whose checkpoint is in this folder (results go there too).
+    pub resume: Option<PathBuf>,
+    /// Write checkpoint.json every N iterations (0: never).
+    pub checkpoint_every: usize,
+    /// Stop after this many iterations (counted from the start of the run), leaving a
+    /// checkpoint, e.g. to split a long run into batch jobs.
+    pub stop_after: Option<usize>,
+}
+
+pub fn run(args: OptimiseArgs) -> Result<u8, CommandError> {
     let t0 = Instant::now();
-    let d = design::load_design(path)?;
+    let resumed = match &args.resume {
+        Some(dir) => {
+            Some(crate::checkpoint::read(dir).map_err(|e| CommandError { code: 2, error: e })?)
+        }
+        None => None,
+    };
+    let (path, design_text) = match (&resumed, &args.design) {
+        (Some(ck), _) => (PathBuf::from(&ck.design_path), ck.design_text.clone()),
+        (None, Some(p)) => (
+            p.clone(),
+            std::fs::read_to_string(p).map_err(|e| CommandError {
+                code: 2,
+                error: anyhow!("{}: cannot read the file: {e}", p.display()),
+            })?,
+        ),
+        (None, None) => {
+            return Err(CommandError {
+                code: 2,
+                error: anyhow!("optimise needs a design file or --resume DIR"),
+            })
+        }
+    };
+    let path = path.as_path();
+    let d = design::parse_design(&design_text, path)?;
     if !d.illumination.is_optimise() {
         return Err(CommandError {
             code: 2,
@@ -63,7 +99,11 @@ pub fn run(path: &Path, out: Option<PathBuf>) -> Result<u8, CommandError> {
         .unwrap_or(16.0);
     let mut pb = problem(path, &d, 1.0)?;
     let built = crate::build::build(&d).map_err(failed)?;
-    let dir = out.unwrap_or_else(|| PathBuf::from("out").join(&d.name));
+    let dir = match (&args.resume, args.out) {
+        (Some(r), _) => r.clone(),
+        (None, Some(o)) => o,
+        (None, None) => PathBuf::from("out").join(&d.name),
+    };
     std::fs::create_dir_all(&dir)
         .with_context(|| format!("cannot create {}", dir.display()))
         .map_err(failed)?;
@@ -78,7 +118,28 @@ pub fn run(path: &Path, out: Option<PathBuf>) -> Result<u8, CommandError> {
         continuation: continuation(beta_max, opt.max_iterations),
     };
     let n = pb.model.n_cells();
-    let mut state = DriverState::new(vec![pb.fraction_max; n], 1.0);
+    let (mut state, mut history) = match resumed {
+        Some(ck) => {
+            if ck.state.rho.len() != n {
+                return Err(CommandError {
+                    code: 2,
+                    error: anyhow!(
+                        "the checkpoint has {} design variables, the design {n}",
+                        ck.state.rho.len()
+                    ),
+                });
+            }
+            (ck.state, ck.history)
+        }
+        None => (DriverState::new(vec![pb.fraction_max; n], 1.0), Vec::new()),
+    };
+    driver::restore_factorisation(&mut pb, &state).map_err(failed)?;
+    if state.iteration > 0 {
+        eprintln!(
+            "resuming at iteration {} (beta {})",
+            state.iteration, state.beta
+        );
+    }
     eprintln!(
         "{}: {} cells, {} equations, {:?}, at most {} iterations, beta 1 -> {beta_max}",
         d.name, n, pb.model.n_equations, settings.method, settings.max_iterations
@@ -88,8 +149,8 @@ pub fn run(path: &Path, out: Option<PathBuf>) -> Result<u8, CommandError> {
         b.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} {msg}").expect("template"));
         b
     });
-    let mut history: Vec<IterationLog> = Vec::new();
-    let stop = driver::optimise(&mut pb, &settings, &mut state, &mut |log, _| {
+    let mut checkpoint_error = None;
+    let stop = driver::optimise(&mut pb, &settings, &mut state, &mut |log, st| {
         let line = format!(
             "it {:4}  J {:.6e}  g {:+.3e}  change {:.3e}  nd {:.3}  beta {:>4}  {:.2}s",
             log.iteration,
@@ -108,11 +169,22 @@ pub fn run(path: &Path, out: Option<PathBuf>) -> Result<u8, CommandError> {
             None => eprintln!("{line}"),
         }
         history.push(log.clone());
-        true
+        let stop_now = args.stop_after.is_some_and(|k| log.iteration >= k);
+        let due = args.checkpoint_every > 0 && log.iteration % args.checkpoint_every == 0;
+        if stop_now || due {
+            if let Err(e) = crate::checkpoint::write(&dir, path, &design_text, st, &history) {
+                checkpoint_error = Some(e);
+                return false;
+            }
+        }
+        !stop_now
     })
     .map_err(failed)?;
     if let Some(b) = &bar {
         b.finish_and_clear();
+    }
+    if let Some(e) = checkpoint_error {
+        return Err(failed(format!("cannot write the checkpoint: {e:#}")));
     }
     // the reported design: one more evaluation at the final ρ
     let final_ev = pb
@@ -121,7 +193,7 @@ pub fn run(path: &Path, out: Option<PathBuf>) -> Result<u8, CommandError> {
     let energies = pb.newton.assembler.element_energies().to_vec();
     let (status, code) = match &stop {
         StopReason::Converged { .. } => ("converged", 0),
-        StopReason::MaxIterations => ("max_iterations", 0),
+        StopReason::MaxIterations | StopReason::Interrupted => ("max_iterations", 0),
         StopReason::SolveFailed { .. } => ("solve_failed", 1),
     };
     let sum = |f: fn(&IterationLog) -> f64| history.iter().map(f).sum::<f64>();
@@ -140,6 +212,11 @@ pub fn run(path: &Path, out: Option<PathBuf>) -> Result<u8, CommandError> {
         "stop": match &stop {
             StopReason::Converged { criterion } => format!("{criterion} below optimizer.tolerance"),
             StopReason::MaxIterations => "iteration limit".to_string(),
+            StopReason::Interrupted => format!(
+                "stopped after {} iterations (--stop-after); continue with optimise --resume {}",
+                state.iteration,
+                dir.display()
+            ),
             StopReason::SolveFailed { .. } => "equilibrium solve failed".to_string(),
         },
     });

@@ -61,6 +61,8 @@ pub enum StopReason {
         criterion: &'static str,
     },
     MaxIterations,
+    /// The caller asked to stop (for a checkpoint to resume from).
+    Interrupted,
     SolveFailed {
         last_load_factor: f64,
         message: String,
@@ -79,6 +81,9 @@ pub struct DriverState {
     /// Objective scale fixed at the first iteration (MMA works with f0 / scale).
     pub objective_scale: f64,
     pub warm_start: Option<ShellState>,
+    /// Illumination of the design whose equilibrium is `warm_start` (its tangent is the
+    /// factorisation the next warm start begins with).
+    pub prev_illumination: Option<Vec<f64>>,
 }
 
 impl DriverState {
@@ -93,8 +98,29 @@ impl DriverState {
             last_objective: None,
             objective_scale: 0.0,
             warm_start: None,
+            prev_illumination: None,
         }
     }
+}
+
+/// Rebuild the factorisation a resumed run needs: the tangent at the warm-start state under
+/// its own illumination, exactly as the interrupted run had it (assembly is deterministic).
+pub fn restore_factorisation(
+    problem: &mut IlluminationProblem,
+    state: &DriverState,
+) -> Result<(), DriverError> {
+    if let (Some(ws), Some(il)) = (&state.warm_start, &state.prev_illumination) {
+        let scales = problem.model.element_scales(il, 1.0);
+        problem
+            .newton
+            .assembler
+            .evaluate(&problem.model, ws, &scales, 1.0, true);
+        problem
+            .newton
+            .linear
+            .factorize_tangent(&problem.newton.assembler)?;
+    }
+    Ok(())
 }
 
 /// Errors of the driver.
@@ -142,6 +168,7 @@ pub fn optimise(
             });
         }
         state.warm_start = Some(ev.equilibrium.state.clone());
+        state.prev_illumination = Some(ev.illumination.clone());
         if state.objective_scale == 0.0 {
             state.objective_scale = ev.objective.abs().max(1e-12) / 10.0;
         }
@@ -227,7 +254,7 @@ pub fn optimise(
             }
         }
         if !on_iteration(&log, state) {
-            break;
+            return Ok(StopReason::Interrupted);
         }
     }
     Ok(StopReason::MaxIterations)

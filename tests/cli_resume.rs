@@ -1,0 +1,91 @@
+//! Checkpoint and resume (issue 4, Must show d): an optimisation stopped at iteration k and
+//! resumed ends with the same design as an uninterrupted run: same iterations, same history,
+//! same result to 1e-12 (here: bitwise).
+
+use std::process::Command;
+
+const DESIGN: &str = r#"{
+  "name": "resume",
+  "geometry": {"kind": "rectangle", "length": 30.0, "width": 4.0, "thickness": 1.0},
+  "mesh": {"nx": 30, "ny": 2, "element": "tri"},
+  "material": {"young": 1.0, "poisson": 0.3},
+  "actuation": {"strain_parallel": -0.1, "strain_perpendicular": 0.0, "director_deg": 0.0,
+                "profile": {"kind": "exponential", "penetration_depth": 0.1}},
+  "supports": [{"edge": "x_min", "kind": "clamped"}],
+  "probes": {"tip": [30.0, 2.0, 0.0]},
+  "illumination": {"kind": "optimise"},
+  "objective": {"kind": "position", "probe": "tip", "target": [24.0, 2.0, 14.0]},
+  "constraints": {"illuminated_fraction_max": 0.5},
+  "filter": {"radius": 1.2, "projection": {"eta": 0.5, "beta_max": 8.0}},
+  "optimizer": {"method": "mma", "max_iterations": 45, "tolerance": 1e-9, "move_limit": 0.2}
+}"#;
+
+fn run(args: &[&str]) {
+    let o = Command::new(env!("CARGO_BIN_EXE_lce-design"))
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+#[test]
+fn resumed_run_ends_with_the_same_design() {
+    let dir = std::env::temp_dir().join(format!("lce-resume-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("d.json");
+    std::fs::write(&f, DESIGN).unwrap();
+    let (a, b) = (dir.join("a"), dir.join("b"));
+    run(&[
+        "optimise",
+        f.to_str().unwrap(),
+        "--out",
+        a.to_str().unwrap(),
+    ]);
+    run(&[
+        "optimise",
+        f.to_str().unwrap(),
+        "--out",
+        b.to_str().unwrap(),
+        "--stop-after",
+        "17",
+    ]);
+    let stopped: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(b.join("result.json")).unwrap()).unwrap();
+    assert_eq!(stopped["iterations"], 17);
+    assert!(b.join("checkpoint.json").exists());
+    run(&["optimise", "--resume", b.to_str().unwrap()]);
+    let read = |d: &std::path::Path, f: &str| std::fs::read_to_string(d.join(f)).unwrap();
+    let ra: serde_json::Value = serde_json::from_str(&read(&a, "result.json")).unwrap();
+    let rb: serde_json::Value = serde_json::from_str(&read(&b, "result.json")).unwrap();
+    assert_eq!(ra["iterations"], rb["iterations"]);
+    let (ja, jb) = (
+        ra["objective"].as_f64().unwrap(),
+        rb["objective"].as_f64().unwrap(),
+    );
+    assert!(
+        (ja - jb).abs() <= 1e-12 * ja.abs().max(1e-300),
+        "{ja} vs {jb}"
+    );
+    // the designs agree level by level to 1e-12
+    let levels = |t: String| -> Vec<f64> {
+        t.lines()
+            .skip(1)
+            .map(|l| l.rsplit(',').next().unwrap().parse().unwrap())
+            .collect()
+    };
+    let (pa, pb) = (
+        levels(read(&a, "pattern.csv")),
+        levels(read(&b, "pattern.csv")),
+    );
+    assert_eq!(pa.len(), pb.len());
+    for (x, y) in pa.iter().zip(&pb) {
+        assert!((x - y).abs() <= 1e-12, "{x} vs {y}");
+    }
+    // and the histories (iteration, objective, constraint, change) are the same
+    let hist = |t: String| -> Vec<String> {
+        t.lines()
+            .map(|l| l.split(',').take(4).collect::<Vec<_>>().join(","))
+            .collect()
+    };
+    assert_eq!(hist(read(&a, "history.csv")), hist(read(&b, "history.csv")));
+}
