@@ -53,19 +53,20 @@ pub fn problem(path: &Path, d: &Design, beta: f64) -> Result<IlluminationProblem
     })?;
     let model = built.model;
     let length = d.geometry.length_scale();
+    let probe_node = |name: &str| {
+        built
+            .probes
+            .iter()
+            .find(|p| p.name == name)
+            .map(|p| p.node)
+            .ok_or_else(|| bad(path, "objective.probe", "unknown probe"))
+    };
     let objective = match &d.objective {
-        Some(design::Objective::Position { probe, target }) => {
-            let p = built
-                .probes
-                .iter()
-                .find(|p| &p.name == probe)
-                .ok_or_else(|| bad(path, "objective.probe", "unknown probe"))?;
-            Objective::Position {
-                node: p.node,
-                target: *target,
-                length,
-            }
-        }
+        Some(design::Objective::Position { probe, target }) => Objective::Position {
+            node: probe_node(probe)?,
+            target: *target,
+            length,
+        },
         Some(design::Objective::TipDisplacement { edge, direction }) => {
             Objective::TipDisplacement {
                 nodes: model
@@ -78,19 +79,12 @@ pub fn problem(path: &Path, d: &Design, beta: f64) -> Result<IlluminationProblem
                 length,
             }
         }
-        Some(design::Objective::Path { probe, targets, .. }) => {
-            // the gradient of a path objective is that of its first target's position objective
-            let p = built
-                .probes
-                .iter()
-                .find(|p| &p.name == probe)
-                .ok_or_else(|| bad(path, "objective.probe", "unknown probe"))?;
-            Objective::Position {
-                node: p.node,
-                target: targets[0],
-                length,
-            }
-        }
+        // the gradient of a path objective is that of its first target's position objective
+        Some(design::Objective::Path { probe, targets, .. }) => Objective::Position {
+            node: probe_node(probe)?,
+            target: targets[0],
+            length,
+        },
         None => return Err(bad(path, "objective", "gradcheck needs an objective")),
     };
     let radius = d

@@ -95,22 +95,6 @@ impl Assembler {
             let s = &row_idx[col_ptr[col]..col_ptr[col + 1]];
             col_ptr[col] + s.binary_search(&row).expect("entry in pattern")
         };
-        let mut k_pairs: Vec<(usize, u32)> = Vec::with_capacity(model.elements.len() * 324);
-        let mut f_pairs: Vec<(usize, u32)> = Vec::with_capacity(model.elements.len() * 18);
-        for (e, el) in model.elements.iter().enumerate() {
-            let eq: Vec<Option<usize>> = (0..18)
-                .map(|a| model.equation[NODE_DOFS * el.nodes[a / 6] + a % 6])
-                .collect();
-            for a in 0..18 {
-                let Some(row) = eq[a] else { continue };
-                f_pairs.push((row, (e * 18 + a) as u32));
-                for b in 0..18 {
-                    if let Some(col) = eq[b] {
-                        k_pairs.push((find(col, row), (e * 324 + b * 18 + a) as u32));
-                    }
-                }
-            }
-        }
         // upper pattern: row ≤ col within each column of the full pattern
         let mut u_col_ptr = vec![0usize; n + 1];
         let mut u_row_idx = Vec::new();
@@ -126,17 +110,24 @@ impl Assembler {
             let s = &u_row_idx[u_col_ptr[col]..u_col_ptr[col + 1]];
             u_col_ptr[col] + s.binary_search(&row).expect("entry in upper pattern")
         };
-        let mut ku_pairs: Vec<(usize, u32)> = Vec::with_capacity(model.elements.len() * 342);
+        // one pass over the element entries fills the gather lists of the residual, the full
+        // pattern and the upper pattern (diagonal sources listed twice there)
+        let ne = model.elements.len();
+        let mut k_pairs: Vec<(usize, u32)> = Vec::with_capacity(ne * 324);
+        let mut ku_pairs: Vec<(usize, u32)> = Vec::with_capacity(ne * 342);
+        let mut f_pairs: Vec<(usize, u32)> = Vec::with_capacity(ne * 18);
         for (e, el) in model.elements.iter().enumerate() {
             let eq: Vec<Option<usize>> = (0..18)
                 .map(|a| model.equation[NODE_DOFS * el.nodes[a / 6] + a % 6])
                 .collect();
             for a in 0..18 {
                 let Some(row) = eq[a] else { continue };
+                f_pairs.push((row, (e * 18 + a) as u32));
                 for b in 0..18 {
                     if let Some(col) = eq[b] {
-                        let pos = find_upper(row.max(col), row.min(col));
                         let src = (e * 324 + b * 18 + a) as u32;
+                        k_pairs.push((find(col, row), src));
+                        let pos = find_upper(row.max(col), row.min(col));
                         ku_pairs.push((pos, src));
                         if row == col {
                             ku_pairs.push((pos, src));
