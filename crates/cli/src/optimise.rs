@@ -118,6 +118,39 @@ pub fn run(args: OptimiseArgs) -> Result<u8, CommandError> {
         continuation: continuation(beta_max, opt.max_iterations),
     };
     let n = pb.model.n_cells();
+    if let Some(design::Objective::Path {
+        probe,
+        targets,
+        transition_penalty,
+    }) = &d.objective
+    {
+        if resumed.is_some() || args.stop_after.is_some() {
+            return Err(CommandError {
+                code: 2,
+                error: anyhow!(
+                    "{}: path optimisations cannot be stopped and resumed yet",
+                    path.display()
+                ),
+            });
+        }
+        let node = built
+            .probes
+            .iter()
+            .find(|p| &p.name == probe)
+            .map(|p| p.node)
+            .expect("validated probe");
+        return run_path(PathRun {
+            d: &d,
+            built: &built,
+            pb: &mut pb,
+            settings: &settings,
+            dir: &dir,
+            node,
+            targets,
+            gamma: *transition_penalty,
+            t0,
+        });
+    }
     let (mut state, mut history) = match resumed {
         Some(ck) => {
             if ck.state.rho.len() != n {
@@ -324,4 +357,141 @@ pub fn write_history(history: &[IterationLog], dir: &Path) -> anyhow::Result<()>
         ],
     )?;
     Ok(())
+}
+
+/// Everything a path optimisation needs.
+struct PathRun<'a> {
+    d: &'a design::Design,
+    built: &'a crate::build::Built,
+    pb: &'a mut lce_opt::problem::IlluminationProblem,
+    settings: &'a DriverSettings,
+    dir: &'a Path,
+    node: usize,
+    targets: &'a [[f64; 3]],
+    gamma: f64,
+    t0: Instant,
+}
+
+/// Path tracing (SPEC §2): one pattern per target, pattern k warm-started from pattern k−1
+/// (its design and its equilibrium; the β continuation restarts), with the transition penalty
+/// γ Σ_e (ρ_e − ρ_{k−1,e})² added to the position objective of target k.
+fn run_path(r: PathRun<'_>) -> Result<u8, CommandError> {
+    let length = r.d.geometry.length_scale();
+    let n = r.pb.model.n_cells();
+    let mut rows = Vec::new();
+    let mut wanted = Vec::new();
+    let mut reached = Vec::new();
+    let mut previous: Option<(Vec<f64>, lce_fem::model::ShellState, Vec<f64>)> = None;
+    let mut worst = 0;
+    for (k, target) in r.targets.iter().enumerate() {
+        r.pb.objective = lce_opt::objective::Objective::Position {
+            node: r.node,
+            target: *target,
+            length,
+        };
+        let mut state = match &previous {
+            None => DriverState::new(vec![r.pb.fraction_max; n], 1.0),
+            Some((rho, ws, il)) => {
+                // the continuation restarts at β = 1: at the final β a discrete pattern has
+                // vanishing projection slopes and could not move
+                let mut s = DriverState::new(rho.clone(), 1.0);
+                s.warm_start = Some(ws.clone());
+                s.prev_illumination = Some(il.clone());
+                s
+            }
+        };
+        r.pb.transition = match (&previous, r.gamma > 0.0) {
+            (Some((rho, _, _)), true) => Some((rho.clone(), r.gamma)),
+            _ => None,
+        };
+        let mut history = Vec::new();
+        let stop = driver::optimise(r.pb, r.settings, &mut state, &mut |log, _| {
+            history.push(log.clone());
+            true
+        })
+        .map_err(failed)?;
+        let ev =
+            r.pb.evaluate(&state.rho, state.warm_start.as_ref())
+                .map_err(failed)?;
+        let energies = r.pb.newton.assembler.element_energies().to_vec();
+        let (status, code) = match &stop {
+            StopReason::Converged { .. } => ("converged", 0),
+            StopReason::MaxIterations | StopReason::Interrupted => ("max_iterations", 0),
+            StopReason::SolveFailed { .. } => ("solve_failed", 1),
+        };
+        worst = worst.max(code);
+        let folder = format!("target-{:02}", k + 1);
+        let sub = r.dir.join(&folder);
+        std::fs::create_dir_all(&sub).map_err(failed)?;
+        let x = ev.equilibrium.state.positions[r.node];
+        let err =
+            ((x[0] - target[0]).powi(2) + (x[1] - target[1]).powi(2) + (x[2] - target[2]).powi(2))
+                .sqrt();
+        let change = previous.as_ref().map(|(rho, _, _)| {
+            state
+                .rho
+                .iter()
+                .zip(rho)
+                .map(|(a, b)| (a - b).abs())
+                .sum::<f64>()
+                / n as f64
+        });
+        let extra = json!({"objective": ev.objective, "iterations": state.iteration, "beta": state.beta,
+                           "status": status, "target": target, "error": err, "pattern_change": change});
+        output::write_outputs(
+            r.d,
+            r.built,
+            &ev.illumination,
+            &ev.equilibrium,
+            &energies,
+            &sub,
+            "optimise",
+            json!({}),
+            Some(extra),
+        )
+        .map_err(failed)?;
+        write_pattern(&r.pb.model.mesh, &ev.illumination, &sub).map_err(failed)?;
+        write_history(&history, &sub).map_err(failed)?;
+        eprintln!(
+            "target {}/{}: {status} after {} iterations, reached within {:.3e} ({:.3}% of L)",
+            k + 1,
+            r.targets.len(),
+            state.iteration,
+            err,
+            100.0 * err / length
+        );
+        rows.push(
+            json!({"folder": folder, "target": target, "position": [x[0], x[1], x[2]], "error": err,
+                         "error_percent_of_length": 100.0 * err / length, "status": status,
+                         "iterations": state.iteration, "pattern_change": change}),
+        );
+        wanted.push([target[0], target[2]]);
+        reached.push([x[0], x[2]]);
+        previous = Some((
+            state.rho.clone(),
+            ev.equilibrium.state.clone(),
+            ev.illumination.clone(),
+        ));
+    }
+    let mesh = &r.pb.model.mesh;
+    let result = json!({
+        "design": r.d.name,
+        "command": "optimise",
+        "status": if worst == 0 { "converged" } else { "solve_failed" },
+        "objective_kind": "path",
+        "transition_penalty": r.gamma,
+        "mesh": {"nodes": mesh.n_nodes(), "elements": mesh.n_cells(), "triangles": mesh.triangles.len(), "dofs": 6 * mesh.n_nodes()},
+        "targets": rows,
+        "timing": {"total_s": r.t0.elapsed().as_secs_f64()},
+    });
+    atomic::write_atomic(
+        &r.dir.join("result.json"),
+        serde_json::to_string_pretty(&result)
+            .map_err(failed)?
+            .as_bytes(),
+    )
+    .map_err(failed)?;
+    render::path_png(&r.dir.join("path.png"), &wanted, &reached, (1000, 800)).map_err(failed)?;
+    eprintln!("results in {}", r.dir.display());
+    Ok(worst)
 }

@@ -41,6 +41,9 @@ pub struct IlluminationProblem {
     /// converge as tightly as the reference solve (a predictor step with a stale tangent
     /// ends the iterations nearer the tolerance).
     pub warm_predictor: bool,
+    /// Transition penalty γ Σ_e (ρ_e − ρ̂_e)² towards the previous pattern ρ̂ of a path
+    /// (SPEC §2), added to the objective with its gradient 2γ(ρ − ρ̂).
+    pub transition: Option<(Vec<f64>, f64)>,
     area_weight: Vec<f64>,
 }
 
@@ -65,6 +68,7 @@ impl IlluminationProblem {
             fraction_max,
             newton,
             warm_predictor: true,
+            transition: None,
             area_weight,
         }
     }
@@ -109,7 +113,7 @@ impl IlluminationProblem {
         let equilibrium = self.newton.solve(&self.model, &level, start, &mut |_| {})?;
         let t_adj = std::time::Instant::now();
         let (objective, objective_gradient) = if equilibrium.status == SolveStatus::Converged {
-            let (j, dj_du) = self.objective.evaluate(&self.model, &equilibrium.state);
+            let (mut j, dj_du) = self.objective.evaluate(&self.model, &equilibrium.state);
             let dj_di = illumination_gradient(
                 &self.model,
                 &equilibrium.state,
@@ -117,7 +121,14 @@ impl IlluminationProblem {
                 1.0,
                 &dj_du,
             )?;
-            (j, self.pull_back(&filtered, &dj_di))
+            let mut g = self.pull_back(&filtered, &dj_di);
+            if let Some((anchor, gamma)) = &self.transition {
+                for ((ge, r), a) in g.iter_mut().zip(rho).zip(anchor) {
+                    j += gamma * (r - a) * (r - a);
+                    *ge += 2.0 * gamma * (r - a);
+                }
+            }
+            (j, g)
         } else {
             (f64::NAN, vec![f64::NAN; rho.len()])
         };

@@ -1,0 +1,75 @@
+//! Path objective (issue 4, part of Must show c): one pattern per target, written to its own
+//! folder, and the transition penalty reduces the change between successive patterns.
+//! (Reaching every target within 1% of L is not achieved yet; the errors are printed.)
+
+use std::process::Command;
+
+fn design(gamma: f64) -> String {
+    format!(
+        r#"{{"name": "pathsmall", "geometry": {{"kind": "rectangle", "length": 30.0, "width": 4.0, "thickness": 1.0}},
+ "mesh": {{"nx": 30, "ny": 2, "element": "tri"}}, "material": {{"young": 1.0, "poisson": 0.3}},
+ "actuation": {{"strain_parallel": -0.1, "strain_perpendicular": 0.0, "director_deg": 0.0, "profile": {{"kind": "exponential", "penetration_depth": 0.1}}}},
+ "supports": [{{"edge": "x_min", "kind": "clamped"}}], "probes": {{"tip": [30.0, 2.0, 0.0]}}, "illumination": {{"kind": "optimise"}},
+ "objective": {{"kind": "path", "probe": "tip", "targets": [[26.814, 2.0, 11.499], [27.460, 2.0, 9.320], [28.105, 2.0, 7.141]], "transition_penalty": {gamma}}},
+ "constraints": {{"illuminated_fraction_max": 0.4}}, "filter": {{"radius": 1.2, "projection": {{"eta": 0.5, "beta_max": 16.0}}}},
+ "optimizer": {{"method": "mma", "max_iterations": 80, "tolerance": 1e-5, "move_limit": 0.2}}}}"#
+    )
+}
+
+fn run(gamma: f64, tag: &str) -> serde_json::Value {
+    let dir = std::env::temp_dir().join(format!("lce-path-{}-{tag}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("d.json");
+    std::fs::write(&f, design(gamma)).unwrap();
+    let out = dir.join("out");
+    let o = Command::new(env!("CARGO_BIN_EXE_lce-design"))
+        .args([
+            "optimise",
+            f.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for k in 1..=3 {
+        for file in [
+            "result.json",
+            "pattern.csv",
+            "pattern.png",
+            "deformed.png",
+            "history.csv",
+            "shape.vtu",
+        ] {
+            assert!(
+                out.join(format!("target-{k:02}")).join(file).exists(),
+                "target {k}: {file}"
+            );
+        }
+    }
+    assert!(out.join("path.png").exists());
+    serde_json::from_str(&std::fs::read_to_string(out.join("result.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn transition_penalty_reduces_pattern_changes() {
+    let total = |r: &serde_json::Value| -> f64 {
+        let t = r["targets"].as_array().unwrap();
+        assert_eq!(t.len(), 3);
+        for x in t {
+            eprintln!(
+                "target {}: error {:.3}% of L",
+                x["folder"],
+                x["error_percent_of_length"].as_f64().unwrap()
+            );
+        }
+        t.iter()
+            .skip(1)
+            .map(|x| x["pattern_change"].as_f64().unwrap())
+            .sum()
+    };
+    let free = total(&run(0.0, "free"));
+    let penalised = total(&run(1e-3, "pen"));
+    eprintln!("mean |Δρ| summed over the path: {free:.4} without, {penalised:.4} with the penalty");
+    assert!(penalised < 0.5 * free, "{penalised} vs {free}");
+}
