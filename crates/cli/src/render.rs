@@ -1018,6 +1018,109 @@ fn draw_history(
 // Tests
 // ---------------------------------------------------------------------------------------------
 
+/// Wanted versus reached probe path in the x–z plane (path objective): wanted targets as
+/// crosses joined by a dashed-like thin line, reached positions as filled circles joined by
+/// a line, both numbered in order.
+pub fn path_png(
+    path: &Path,
+    wanted: &[[f64; 2]],
+    reached: &[[f64; 2]],
+    size: (u32, u32),
+) -> Result<(), RenderError> {
+    if wanted.is_empty() || wanted.len() != reached.len() {
+        return Err(input_err(
+            path,
+            format!(
+                "{} wanted and {} reached points",
+                wanted.len(),
+                reached.len()
+            ),
+        ));
+    }
+    if wanted
+        .iter()
+        .chain(reached)
+        .flatten()
+        .any(|v| !v.is_finite())
+    {
+        return Err(input_err(path, "a point coordinate is not finite"));
+    }
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in wanted.iter().chain(reached) {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    let pad = 0.1 * (hi[0] - lo[0]).max(hi[1] - lo[1]).max(1e-9);
+    write_png(path, |tmp| {
+        let root = BitMapBackend::new(tmp, size).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| Fail(e.to_string()))?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption("probe path: wanted (x) and reached (o)", ("sans-serif", 24))
+            .margin(20)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d((lo[0] - pad)..(hi[0] + pad), (lo[1] - pad)..(hi[1] + pad))
+            .map_err(|e| Fail(e.to_string()))?;
+        chart
+            .configure_mesh()
+            .x_desc("x")
+            .y_desc("z")
+            .draw()
+            .map_err(|e| Fail(e.to_string()))?;
+        let blue = RGBColor(40, 80, 200);
+        let red = RGBColor(200, 40, 40);
+        chart
+            .draw_series(LineSeries::new(
+                wanted.iter().map(|p| (p[0], p[1])),
+                blue.stroke_width(1),
+            ))
+            .map_err(|e| Fail(e.to_string()))?
+            .label("wanted")
+            .legend(move |(x, y)| Cross::new((x + 10, y), 5, blue.stroke_width(2)));
+        chart
+            .draw_series(
+                wanted
+                    .iter()
+                    .map(|p| Cross::new((p[0], p[1]), 7, blue.stroke_width(2))),
+            )
+            .map_err(|e| Fail(e.to_string()))?;
+        chart
+            .draw_series(LineSeries::new(
+                reached.iter().map(|p| (p[0], p[1])),
+                red.stroke_width(2),
+            ))
+            .map_err(|e| Fail(e.to_string()))?
+            .label("reached")
+            .legend(move |(x, y)| Circle::new((x + 10, y), 4, red.filled()));
+        chart
+            .draw_series(
+                reached
+                    .iter()
+                    .map(|p| Circle::new((p[0], p[1]), 5, red.filled())),
+            )
+            .map_err(|e| Fail(e.to_string()))?;
+        chart
+            .draw_series(reached.iter().enumerate().map(|(k, p)| {
+                Text::new(
+                    format!("{}", k + 1),
+                    (p[0], p[1]),
+                    ("sans-serif", 16).into_font(),
+                )
+            }))
+            .map_err(|e| Fail(e.to_string()))?;
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| Fail(e.to_string()))?;
+        root.present().map_err(|e| Fail(e.to_string()))?;
+        Ok(())
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1340,107 +1443,4 @@ mod tests {
         let c1 = colour_map(1.0);
         assert!(c0.2 > c0.0 && c1.0 > 200 && c1.1 > 200 && c1.2 < 100);
     }
-}
-
-/// Wanted versus reached probe path in the x–z plane (path objective): wanted targets as
-/// crosses joined by a dashed-like thin line, reached positions as filled circles joined by
-/// a line, both numbered in order.
-pub fn path_png(
-    path: &Path,
-    wanted: &[[f64; 2]],
-    reached: &[[f64; 2]],
-    size: (u32, u32),
-) -> Result<(), RenderError> {
-    if wanted.is_empty() || wanted.len() != reached.len() {
-        return Err(input_err(
-            path,
-            format!(
-                "{} wanted and {} reached points",
-                wanted.len(),
-                reached.len()
-            ),
-        ));
-    }
-    if wanted
-        .iter()
-        .chain(reached)
-        .flatten()
-        .any(|v| !v.is_finite())
-    {
-        return Err(input_err(path, "a point coordinate is not finite"));
-    }
-    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for p in wanted.iter().chain(reached) {
-        for k in 0..2 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
-    let pad = 0.1 * (hi[0] - lo[0]).max(hi[1] - lo[1]).max(1e-9);
-    write_png(path, |tmp| {
-        let root = BitMapBackend::new(tmp, size).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| Fail(e.to_string()))?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption("probe path: wanted (x) and reached (o)", ("sans-serif", 24))
-            .margin(20)
-            .x_label_area_size(40)
-            .y_label_area_size(60)
-            .build_cartesian_2d((lo[0] - pad)..(hi[0] + pad), (lo[1] - pad)..(hi[1] + pad))
-            .map_err(|e| Fail(e.to_string()))?;
-        chart
-            .configure_mesh()
-            .x_desc("x")
-            .y_desc("z")
-            .draw()
-            .map_err(|e| Fail(e.to_string()))?;
-        let blue = RGBColor(40, 80, 200);
-        let red = RGBColor(200, 40, 40);
-        chart
-            .draw_series(LineSeries::new(
-                wanted.iter().map(|p| (p[0], p[1])),
-                blue.stroke_width(1),
-            ))
-            .map_err(|e| Fail(e.to_string()))?
-            .label("wanted")
-            .legend(move |(x, y)| Cross::new((x + 10, y), 5, blue.stroke_width(2)));
-        chart
-            .draw_series(
-                wanted
-                    .iter()
-                    .map(|p| Cross::new((p[0], p[1]), 7, blue.stroke_width(2))),
-            )
-            .map_err(|e| Fail(e.to_string()))?;
-        chart
-            .draw_series(LineSeries::new(
-                reached.iter().map(|p| (p[0], p[1])),
-                red.stroke_width(2),
-            ))
-            .map_err(|e| Fail(e.to_string()))?
-            .label("reached")
-            .legend(move |(x, y)| Circle::new((x + 10, y), 4, red.filled()));
-        chart
-            .draw_series(
-                reached
-                    .iter()
-                    .map(|p| Circle::new((p[0], p[1]), 5, red.filled())),
-            )
-            .map_err(|e| Fail(e.to_string()))?;
-        chart
-            .draw_series(reached.iter().enumerate().map(|(k, p)| {
-                Text::new(
-                    format!("{}", k + 1),
-                    (p[0], p[1]),
-                    ("sans-serif", 16).into_font(),
-                )
-            }))
-            .map_err(|e| Fail(e.to_string()))?;
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(|e| Fail(e.to_string()))?;
-        root.present().map_err(|e| Fail(e.to_string()))?;
-        Ok(())
-    })
 }
