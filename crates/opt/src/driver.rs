@@ -208,11 +208,12 @@ pub fn optimise(
             .iter()
             .zip(&old)
             .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-        // objective change relative to the initial objective (10 × objective_scale), so that
-        // an objective that tends to zero (a reachable target) still stops
+        // relative objective change, floored at 1e-6 of the initial objective (10 × the
+        // scale) so that an objective tending to zero (a reachable target) can still stop
+        let floor = 1e-6 * 10.0 * state.objective_scale;
         let rel_obj = state
             .last_objective
-            .map(|j| (ev.objective - j).abs() / (10.0 * state.objective_scale))
+            .map(|j| (ev.objective - j).abs() / j.abs().max(floor))
             .unwrap_or(f64::INFINITY);
         state.last_objective = Some(ev.objective);
         state.iteration += 1;
