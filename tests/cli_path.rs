@@ -48,6 +48,10 @@ fn run(gamma: f64, tag: &str) -> serde_json::Value {
         }
     }
     assert!(out.join("path.png").exists());
+    let gif = std::fs::read(out.join("path.gif")).unwrap();
+    assert_eq!(&gif[0..6], b"GIF89a");
+    // one image descriptor (0x2C after a graphic control block) per target at least
+    assert!(gif.windows(2).filter(|w| w == &[0x00, 0x2C]).count() >= 3);
     serde_json::from_str(&std::fs::read_to_string(out.join("result.json")).unwrap()).unwrap()
 }
 

@@ -381,6 +381,7 @@ fn run_path(r: PathRun<'_>) -> Result<u8, CommandError> {
     let mut rows = Vec::new();
     let mut wanted = Vec::new();
     let mut reached = Vec::new();
+    let mut frames = Vec::new();
     let mut previous: Option<(Vec<f64>, lce_fem::model::ShellState, Vec<f64>)> = None;
     let mut worst = 0;
     for (k, target) in r.targets.iter().enumerate() {
@@ -467,6 +468,17 @@ fn run_path(r: PathRun<'_>) -> Result<u8, CommandError> {
         );
         wanted.push([target[0], target[2]]);
         reached.push([x[0], x[2]]);
+        frames.push(render::ShapeFrame {
+            title: format!("{}: target {} of {}", r.d.name, k + 1, r.targets.len()),
+            deformed: ev
+                .equilibrium
+                .state
+                .positions
+                .iter()
+                .map(|p| [p[0], p[1], p[2]])
+                .collect(),
+            level: ev.illumination.clone(),
+        });
         previous = Some((
             state.rho.clone(),
             ev.equilibrium.state.clone(),
@@ -492,6 +504,16 @@ fn run_path(r: PathRun<'_>) -> Result<u8, CommandError> {
     )
     .map_err(failed)?;
     render::path_png(&r.dir.join("path.png"), &wanted, &reached, (1000, 800)).map_err(failed)?;
+    render::deformed_gif(
+        &r.dir.join("path.gif"),
+        &frames,
+        &mesh.nodes,
+        &mesh.cells,
+        &mesh.boundary_edges(),
+        (900, 700),
+        800,
+    )
+    .map_err(failed)?;
     eprintln!("results in {}", r.dir.display());
     Ok(worst)
 }

@@ -235,11 +235,38 @@ fn draw_deformed(
     outline: &[[usize; 2]],
     size: (u32, u32),
 ) -> Result<(), Fail> {
+    let root = BitMapBackend::new(tmp, size).into_drawing_area();
+    draw_deformed_frame(
+        &root,
+        title,
+        deformed,
+        reference,
+        &[],
+        cells,
+        level,
+        outline,
+        size,
+    )
+}
+
+/// One deformed-shape picture on `root` (a PNG or one GIF frame); `extra_bounds` widens the
+/// cube (an animation keeps one cube for all its frames).
+#[allow(clippy::too_many_arguments)]
+fn draw_deformed_frame(
+    root: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
+    title: &str,
+    deformed: &[[f64; 3]],
+    reference: &[[f64; 3]],
+    extra_bounds: &[[f64; 3]],
+    cells: &[Vec<usize>],
+    level: &[f64],
+    outline: &[[usize; 2]],
+    size: (u32, u32),
+) -> Result<(), Fail> {
     let (w, h) = size;
     let unit = (w.min(h) as f64 / 800.0).max(0.5); // text and line scale
     let px = |v: f64| (v * unit).round() as i32;
-
-    let root = BitMapBackend::new(tmp, size).into_drawing_area();
+    let root = root.clone();
     root.fill(&WHITE)?;
     let title_style = TextStyle::from((FONT, px(26.0)).into_font()).color(&BLACK);
     let body = if title.is_empty() {
@@ -253,7 +280,7 @@ fn draw_deformed(
     // The cube: the union of both bounding boxes, centred, with equal sides.
     let mut lo = [f64::INFINITY; 3];
     let mut hi = [f64::NEG_INFINITY; 3];
-    for p in deformed.iter().chain(reference) {
+    for p in deformed.iter().chain(reference).chain(extra_bounds) {
         for k in 0..3 {
             lo[k] = lo[k].min(p[k]);
             hi[k] = hi[k].max(p[k]);
@@ -1017,6 +1044,66 @@ fn draw_history(
 // ---------------------------------------------------------------------------------------------
 // Tests
 // ---------------------------------------------------------------------------------------------
+
+/// One frame of an animation of deformed shapes.
+pub struct ShapeFrame {
+    pub title: String,
+    pub deformed: Vec<[f64; 3]>,
+    /// One level per cell.
+    pub level: Vec<f64>,
+}
+
+/// An animated GIF of deformed shapes (e.g. the patterns of a path, in order), all frames in
+/// one cube; `delay_ms` per frame.
+pub fn deformed_gif(
+    path: &Path,
+    frames: &[ShapeFrame],
+    reference: &[[f64; 3]],
+    cells: &[Vec<usize>],
+    outline: &[[usize; 2]],
+    size: (u32, u32),
+    delay_ms: u32,
+) -> Result<(), RenderError> {
+    if frames.is_empty() {
+        return Err(input_err(path, "no frames"));
+    }
+    let n = reference.len();
+    for f in frames {
+        if f.deformed.len() != n || f.level.len() != cells.len() {
+            return Err(input_err(path, "a frame does not match the mesh"));
+        }
+        if f.deformed.iter().flatten().any(|v| !v.is_finite()) {
+            return Err(input_err(path, "a point coordinate is not finite"));
+        }
+    }
+    let all: Vec<[f64; 3]> = frames
+        .iter()
+        .flat_map(|f| f.deformed.iter().copied())
+        .collect();
+    crate::atomic::write_atomic_with(path, |tmp| -> Result<(), Fail> {
+        let root = BitMapBackend::gif(tmp, size, delay_ms)
+            .map_err(|e| Fail(e.to_string()))?
+            .into_drawing_area();
+        for f in frames {
+            draw_deformed_frame(
+                &root,
+                &f.title,
+                &f.deformed,
+                reference,
+                &all,
+                cells,
+                &f.level,
+                outline,
+                size,
+            )?;
+        }
+        Ok(())
+    })
+    .map_err(|Fail(msg)| RenderError::Draw {
+        path: path.display().to_string(),
+        msg,
+    })
+}
 
 /// Wanted versus reached probe path in the x–z plane (path objective): wanted targets as
 /// crosses joined by a dashed-like thin line, reached positions as filled circles joined by
