@@ -168,6 +168,27 @@ pub fn deformed_cells_png(
     outline: &[[usize; 2]],
     size: (u32, u32),
 ) -> Result<(), RenderError> {
+    validate_shape(path, deformed, reference, cells, level, outline)?;
+    if size.0 < 200 || size.1 < 150 {
+        return Err(input_err(
+            path,
+            format!("image size {size:?} too small (at least 200 x 150)"),
+        ));
+    }
+    write_png(path, |tmp| {
+        draw_deformed(tmp, title, deformed, reference, cells, level, outline, size)
+    })
+}
+
+/// The checks every deformed-shape picture makes of its data.
+fn validate_shape(
+    path: &Path,
+    deformed: &[[f64; 3]],
+    reference: &[[f64; 3]],
+    cells: &[Vec<usize>],
+    level: &[f64],
+    outline: &[[usize; 2]],
+) -> Result<(), RenderError> {
     let n = deformed.len();
     if reference.len() != n {
         return Err(input_err(
@@ -203,15 +224,7 @@ pub fn deformed_cells_png(
     {
         return Err(input_err(path, "a point coordinate is not finite"));
     }
-    if size.0 < 200 || size.1 < 150 {
-        return Err(input_err(
-            path,
-            format!("image size {size:?} too small (at least 200 x 150)"),
-        ));
-    }
-    write_png(path, |tmp| {
-        draw_deformed(tmp, title, deformed, reference, cells, level, outline, size)
-    })
+    Ok(())
 }
 
 /// Projection of the view, in plotters' terms.
@@ -1067,14 +1080,8 @@ pub fn deformed_gif(
     if frames.is_empty() {
         return Err(input_err(path, "no frames"));
     }
-    let n = reference.len();
     for f in frames {
-        if f.deformed.len() != n || f.level.len() != cells.len() {
-            return Err(input_err(path, "a frame does not match the mesh"));
-        }
-        if f.deformed.iter().flatten().any(|v| !v.is_finite()) {
-            return Err(input_err(path, "a point coordinate is not finite"));
-        }
+        validate_shape(path, &f.deformed, reference, cells, &f.level, outline)?;
     }
     let all: Vec<[f64; 3]> = frames
         .iter()
