@@ -6,6 +6,7 @@ pub mod build;
 pub mod checkpoint;
 pub mod design;
 pub mod gradcheck;
+pub mod inverse;
 pub mod optimise;
 pub mod output;
 pub mod render;

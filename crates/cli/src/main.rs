@@ -1,6 +1,6 @@
 //! lce-design: where to shine light on an LCE shell so that it bends into a wanted shape.
 
-use lce_design::{build, design, gradcheck, optimise, output};
+use lce_design::{build, design, gradcheck, inverse, optimise, output};
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -55,6 +55,11 @@ enum Command {
     },
     /// Validate a design file and print what it describes.
     Check { design: PathBuf },
+    /// Inverse design: fit a lookup curve of pattern centre against target ratio.
+    Inverse {
+        #[command(subcommand)]
+        command: InverseCommand,
+    },
     /// Compare the adjoint gradient of the objective and the area constraint with central
     /// finite differences at random elements of a random design; prints one JSON line.
     Gradcheck {
@@ -71,6 +76,18 @@ enum Command {
         /// Projection sharpness beta (the continuation starts at 1).
         #[arg(long, default_value_t = 1.0)]
         beta: f64,
+    },
+}
+
+#[derive(Subcommand)]
+enum InverseCommand {
+    /// Optimise one design per target ratio of a sweep file and fit the pattern centre as a
+    /// polynomial of the ratio; writes curve.json and curve.png.
+    Fit {
+        sweep: PathBuf,
+        /// Output folder (default out/<base design name>-sweep/).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
 }
 
@@ -104,6 +121,12 @@ fn main() -> ExitCode {
             out,
         } => simulate(&design, pattern.as_deref(), out),
         Command::Check { design } => check(&design),
+        Command::Inverse {
+            command: InverseCommand::Fit { sweep, out },
+        } => inverse::fit(&sweep, out).map_err(|e| Failure {
+            code: e.code,
+            error: e.error,
+        }),
         Command::Optimise {
             design,
             out,
@@ -116,6 +139,7 @@ fn main() -> ExitCode {
             resume,
             checkpoint_every,
             stop_after,
+            quiet: false,
         })
         .map_err(|e| Failure {
             code: e.code,

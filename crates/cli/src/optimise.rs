@@ -47,6 +47,8 @@ pub struct OptimiseArgs {
     /// Stop after this many iterations (counted from the start of the run), leaving a
     /// checkpoint, e.g. to split a long run into batch jobs.
     pub stop_after: Option<usize>,
+    /// No per-iteration lines (runs in parallel, e.g. an inverse-design sweep).
+    pub quiet: bool,
 }
 
 pub fn run(args: OptimiseArgs) -> Result<u8, CommandError> {
@@ -173,11 +175,13 @@ pub fn run(args: OptimiseArgs) -> Result<u8, CommandError> {
             state.iteration, state.beta
         );
     }
-    eprintln!(
-        "{}: {} cells, {} equations, {:?}, at most {} iterations, beta 1 -> {beta_max}",
-        d.name, n, pb.model.n_equations, settings.method, settings.max_iterations
-    );
-    let bar = std::io::stderr().is_terminal().then(|| {
+    if !args.quiet {
+        eprintln!(
+            "{}: {} cells, {} equations, {:?}, at most {} iterations, beta 1 -> {beta_max}",
+            d.name, n, pb.model.n_equations, settings.method, settings.max_iterations
+        );
+    }
+    let bar = (!args.quiet && std::io::stderr().is_terminal()).then(|| {
         let b = ProgressBar::new(settings.max_iterations as u64);
         b.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} {msg}").expect("template"));
         b
@@ -199,7 +203,8 @@ pub fn run(args: OptimiseArgs) -> Result<u8, CommandError> {
                 b.set_position(log.iteration as u64);
                 b.println(&line);
             }
-            None => eprintln!("{line}"),
+            None if !args.quiet => eprintln!("{line}"),
+            None => {}
         }
         history.push(log.clone());
         let stop_now = args.stop_after.is_some_and(|k| log.iteration >= k);
@@ -275,11 +280,13 @@ pub fn run(args: OptimiseArgs) -> Result<u8, CommandError> {
     .map_err(failed)?;
     write_pattern(&pb.model.mesh, &final_ev.illumination, &dir).map_err(failed)?;
     write_history(&history, &dir).map_err(failed)?;
-    eprintln!(
-        "{status} after {} iterations; results in {}",
-        state.iteration,
-        dir.display()
-    );
+    if !args.quiet {
+        eprintln!(
+            "{status} after {} iterations; results in {}",
+            state.iteration,
+            dir.display()
+        );
+    }
     Ok(code)
 }
 

@@ -1215,6 +1215,88 @@ pub fn path_png(
     })
 }
 
+/// Fitted inverse-design curve: the swept points (pattern centre against target ratio) and
+/// the least-squares polynomial (coefficients highest degree first), like thesis Fig. 2.9.
+pub fn curve_png(
+    path: &Path,
+    x: &[f64],
+    y: &[f64],
+    coefficients: &[f64],
+    r2: f64,
+    size: (u32, u32),
+) -> Result<(), RenderError> {
+    if x.is_empty() || x.len() != y.len() || x.iter().chain(y).any(|v| !v.is_finite()) {
+        return Err(input_err(path, "points must be finite and as many x as y"));
+    }
+    let poly = |t: f64| coefficients.iter().fold(0.0, |acc, c| acc * t + c);
+    let (x0, x1) = x
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
+    let pad_x = 0.05 * (x1 - x0).max(1e-9);
+    let samples: Vec<(f64, f64)> = (0..=200)
+        .map(|i| {
+            let t = x0 - pad_x + (x1 - x0 + 2.0 * pad_x) * i as f64 / 200.0;
+            (t, poly(t))
+        })
+        .collect();
+    let (y0, y1) = y
+        .iter()
+        .copied()
+        .chain(samples.iter().map(|s| s.1))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+    let pad_y = 0.1 * (y1 - y0).max(1e-9);
+    let terms: Vec<String> = coefficients
+        .iter()
+        .enumerate()
+        .map(|(k, c)| {
+            let p = coefficients.len() - 1 - k;
+            match p {
+                0 => format!("{c:+.3}"),
+                1 => format!("{c:+.3} r"),
+                _ => format!("{c:+.3} r^{p}"),
+            }
+        })
+        .collect();
+    let caption = format!("c(r) = {}   (R² = {r2:.4})", terms.join(" "));
+    write_png(path, |tmp| {
+        let root = BitMapBackend::new(tmp, size).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| Fail(e.to_string()))?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(caption, ("sans-serif", 22))
+            .margin(20)
+            .x_label_area_size(45)
+            .y_label_area_size(70)
+            .build_cartesian_2d((x0 - pad_x)..(x1 + pad_x), (y0 - pad_y)..(y1 + pad_y))
+            .map_err(|e| Fail(e.to_string()))?;
+        chart
+            .configure_mesh()
+            .x_desc("target ratio r")
+            .y_desc("pattern centre x")
+            .draw()
+            .map_err(|e| Fail(e.to_string()))?;
+        let red = RGBColor(200, 40, 40);
+        chart
+            .draw_series(LineSeries::new(
+                samples.iter().copied(),
+                BLUE.stroke_width(2),
+            ))
+            .map_err(|e| Fail(e.to_string()))?;
+        chart
+            .draw_series(
+                x.iter()
+                    .zip(y)
+                    .map(|(a, b)| Circle::new((*a, *b), 6, red.filled())),
+            )
+            .map_err(|e| Fail(e.to_string()))?;
+        root.present().map_err(|e| Fail(e.to_string()))?;
+        Ok(())
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,0 +1,157 @@
+//! `lce-design inverse fit` (issue 5, first piece): one optimisation per ratio, the fitted
+//! coefficients equal a direct least-squares computation on the stored points, R² is
+//! reported; bad sweep files exit 2.
+
+use std::path::Path;
+use std::process::Command;
+
+const BASE: &str = r#"{"name": "swsmall", "geometry": {"kind": "rectangle", "length": 30.0, "width": 4.0, "thickness": 1.0},
+ "mesh": {"nx": 30, "ny": 2, "element": "tri"}, "material": {"young": 1.0, "poisson": 0.3},
+ "actuation": {"strain_parallel": -0.1, "strain_perpendicular": 0.0, "director_deg": 0.0, "profile": {"kind": "exponential", "penetration_depth": 0.1}},
+ "supports": [{"edge": "x_min", "kind": "clamped"}], "probes": {"tip": [30.0, 2.0, 0.0]}, "illumination": {"kind": "optimise"},
+ "objective": {"kind": "position", "probe": "tip", "target": [24.0, 2.0, 14.0]},
+ "constraints": {"illuminated_fraction_max": 0.5}, "filter": {"radius": 1.2, "projection": {"eta": 0.5, "beta_max": 8.0}},
+ "optimizer": {"method": "mma", "max_iterations": 60, "tolerance": 1e-5, "move_limit": 0.2}}"#;
+
+fn run(args: &[&str]) -> (i32, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_lce-design"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+/// Least squares by the normal equations (AᵀA) c = Aᵀy with Gaussian elimination: an
+/// independent route from the tool's QR.
+fn normal_equations(x: &[f64], y: &[f64], degree: usize) -> Vec<f64> {
+    let m = degree + 1;
+    let mut a = vec![vec![0.0; m + 1]; m];
+    for (xi, yi) in x.iter().zip(y) {
+        let row: Vec<f64> = (0..m).map(|j| xi.powi((degree - j) as i32)).collect();
+        for i in 0..m {
+            for j in 0..m {
+                a[i][j] += row[i] * row[j];
+            }
+            a[i][m] += row[i] * yi;
+        }
+    }
+    for c in 0..m {
+        let p = (c..m)
+            .max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))
+            .unwrap();
+        a.swap(c, p);
+        for r in 0..m {
+            if r != c {
+                let f = a[r][c] / a[c][c];
+                let pivot = a[c].clone();
+                for (v, p) in a[r].iter_mut().zip(&pivot).skip(c) {
+                    *v -= f * p;
+                }
+            }
+        }
+    }
+    (0..m).map(|i| a[i][m] / a[i][i]).collect()
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> String {
+    let f = dir.join(name);
+    std::fs::write(&f, text).unwrap();
+    f.to_str().unwrap().to_string()
+}
+
+#[test]
+fn fit_matches_direct_least_squares() {
+    let dir = std::env::temp_dir().join(format!("lce-inv-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    write(&dir, "base.json", BASE);
+    let sweep = write(
+        &dir,
+        "sweep.json",
+        r#"{"base": "base.json", "ratios": [0.6, 0.7, 0.8, 0.9, 1.0], "origin": [30.0, 2.0, 0.0], "span": [-6.0, 0.0, 14.0]}"#,
+    );
+    let out = dir.join("out");
+    let (code, msg) = run(&["inverse", "fit", &sweep, "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{msg}");
+    let curve: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("curve.json")).unwrap()).unwrap();
+    let pts = curve["points"].as_array().unwrap();
+    assert_eq!(pts.len(), 5);
+    let x: Vec<f64> = pts.iter().map(|p| p["ratio"].as_f64().unwrap()).collect();
+    let y: Vec<f64> = pts.iter().map(|p| p["center"].as_f64().unwrap()).collect();
+    for p in pts {
+        assert!(Path::new(p["folder"].as_str().unwrap())
+            .join("pattern.png")
+            .exists());
+    }
+    let c: Vec<f64> = curve["coefficients"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let direct = normal_equations(&x, &y, 2);
+    for (a, b) in c.iter().zip(&direct) {
+        assert!(
+            (a - b).abs() <= 1e-8 * (1.0 + b.abs()),
+            "{c:?} vs {direct:?}"
+        );
+    }
+    let r2 = curve["r_squared"].as_f64().unwrap();
+    eprintln!("coefficients {c:?}, R² {r2}");
+    assert!(r2 >= 0.95, "R² {r2}");
+    assert!(out.join("curve.png").exists());
+}
+
+#[test]
+fn bad_sweeps_exit_2() {
+    let dir = std::env::temp_dir().join(format!("lce-inv-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    write(&dir, "base.json", BASE);
+    write(
+        &dir,
+        "tipbase.json",
+        &BASE.replace(
+            r#"{"kind": "position", "probe": "tip", "target": [24.0, 2.0, 14.0]}"#,
+            r#"{"kind": "tip_displacement", "edge": "x_max", "direction": [0, 0, 1]}"#,
+        ),
+    );
+    for (tag, text, needle) in [
+        (
+            "few",
+            r#"{"base": "base.json", "ratios": [0.6, 0.7], "origin": [0, 0, 0], "span": [1, 0, 0]}"#,
+            "ratios",
+        ),
+        (
+            "unknown",
+            r#"{"base": "base.json", "ratios": [0.6, 0.7, 0.8], "origin": [0, 0, 0], "span": [1, 0, 0], "colour": 1}"#,
+            "colour",
+        ),
+        (
+            "missing",
+            r#"{"base": "nope.json", "ratios": [0.6, 0.7, 0.8], "origin": [0, 0, 0], "span": [1, 0, 0]}"#,
+            "base",
+        ),
+        (
+            "tip",
+            r#"{"base": "tipbase.json", "ratios": [0.6, 0.7, 0.8], "origin": [0, 0, 0], "span": [1, 0, 0]}"#,
+            "position",
+        ),
+    ] {
+        let f = write(&dir, &format!("{tag}.json"), text);
+        let (code, msg) = run(&[
+            "inverse",
+            "fit",
+            &f,
+            "--out",
+            dir.join(tag).to_str().unwrap(),
+        ]);
+        assert_eq!(code, 2, "{tag}: {msg}");
+        assert!(
+            msg.contains(&format!("{tag}.json")) && msg.contains(needle),
+            "{tag}: {msg}"
+        );
+    }
+}
