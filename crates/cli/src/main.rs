@@ -89,6 +89,20 @@ enum InverseCommand {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Build the pattern a fitted curve predicts for target ratio R and verify it by a
+    /// forward analysis; writes lookup.csv, lookup.md, lookup.png and one folder per ratio.
+    Lookup {
+        curve: PathBuf,
+        /// One target ratio.
+        #[arg(long, conflicts_with = "targets")]
+        target: Option<f64>,
+        /// Several target ratios, comma separated.
+        #[arg(long, value_delimiter = ',')]
+        targets: Option<Vec<f64>>,
+        /// Output folder (default out/<design name>-lookup/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
 }
 
 /// A failure with its exit status: 2 for bad input, 1 for a failed computation.
@@ -127,6 +141,28 @@ fn main() -> ExitCode {
             code: e.code,
             error: e.error,
         }),
+        Command::Inverse {
+            command:
+                InverseCommand::Lookup {
+                    curve,
+                    target,
+                    targets,
+                    out,
+                },
+        } => {
+            let list: Vec<f64> = target.map(|t| vec![t]).or(targets).unwrap_or_default();
+            if list.is_empty() {
+                Err(Failure {
+                    code: 2,
+                    error: anyhow::anyhow!("inverse lookup needs --target R or --targets R1,R2,.."),
+                })
+            } else {
+                inverse::lookup(&curve, &list, out).map_err(|e| Failure {
+                    code: e.code,
+                    error: e.error,
+                })
+            }
+        }
         Command::Optimise {
             design,
             out,
