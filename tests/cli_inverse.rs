@@ -155,3 +155,65 @@ fn bad_sweeps_exit_2() {
         );
     }
 }
+
+#[test]
+fn lookup_warns_on_extrapolation_and_rejects_a_curve_of_another_design() {
+    let dir = std::env::temp_dir().join(format!("lce-inv-look-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    write(&dir, "base.json", BASE);
+    let sweep = write(
+        &dir,
+        "sweep.json",
+        r#"{"base": "base.json", "ratios": [0.6, 0.8, 1.0], "origin": [30.0, 2.0, 0.0], "span": [-6.0, 0.0, 14.0]}"#,
+    );
+    let fit = dir.join("fit");
+    let (code, msg) = run(&["inverse", "fit", &sweep, "--out", fit.to_str().unwrap()]);
+    assert_eq!(code, 0, "{msg}");
+    let curve = fit.join("curve.json");
+    let curve = curve.to_str().unwrap();
+    // inside the range: no warning; outside: a warning and extrapolation, still exit 0
+    let (code, msg) = run(&[
+        "inverse",
+        "lookup",
+        curve,
+        "--target",
+        "0.7",
+        "--out",
+        dir.join("in").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{msg}");
+    assert!(!msg.contains("extrapolat"), "{msg}");
+    let (code, msg) = run(&[
+        "inverse",
+        "lookup",
+        curve,
+        "--target",
+        "1.3",
+        "--out",
+        dir.join("out").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{msg}");
+    assert!(
+        msg.contains("outside the fitted range") && msg.contains("extrapolating"),
+        "{msg}"
+    );
+    // no target
+    let (code, msg) = run(&["inverse", "lookup", curve]);
+    assert_eq!(code, 2, "{msg}");
+    // the base file now holds another design
+    write(&dir, "base.json", &BASE.replace("\"swsmall\"", "\"other\""));
+    let (code, msg) = run(&[
+        "inverse",
+        "lookup",
+        curve,
+        "--target",
+        "0.7",
+        "--out",
+        dir.join("x").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{msg}");
+    assert!(
+        msg.contains("curve.json") && msg.contains("'design'"),
+        "{msg}"
+    );
+}
