@@ -4,15 +4,12 @@
 use std::path::Path;
 
 use lce_fem::mesh::{CellKind, Mesh};
-use lce_fem::model::{
-    edge_loads, NodalLoad, ShellModel, Support as FemSupport, SupportKind as FemKind,
-};
-use lce_fem::section::{Actuation, Material, PenetrationProfile};
+use lce_fem::model::{edge_loads, NodalLoad, ShellModel, Support as FemSupport};
+use lce_fem::section::{Actuation, Material};
 use nalgebra::Vector3;
 
 use crate::design::{
-    read_pattern_csv, Design, DesignError, ElementKind, Geometry, Illumination, Load, Profile,
-    SupportKind,
+    read_pattern_csv, Design, DesignError, ElementKind, Geometry, Illumination, Load,
 };
 
 /// A probe resolved to a node.
@@ -63,14 +60,7 @@ pub fn build(design: &Design) -> Result<Built, lce_fem::FemError> {
         |e: crate::design::Edge| mesh.edges.get(e.as_str()).cloned().unwrap_or_default();
     let mut supports = Vec::new();
     for s in &design.supports {
-        let kind = match s.kind {
-            SupportKind::Clamped => FemKind::Clamped,
-            SupportKind::Pinned => FemKind::Pinned,
-            SupportKind::Free => FemKind::Free,
-            SupportKind::Symmetric => FemKind::Symmetric {
-                normal: s.normal.map(|a| a.index()).unwrap_or(2),
-            },
-        };
+        let kind = s.fem_kind();
         let nodes = match (s.edge, s.node) {
             (Some(e), _) => edge_nodes(e),
             (None, Some(p)) => mesh
@@ -131,14 +121,7 @@ pub fn build(design: &Design) -> Result<Built, lce_fem::FemError> {
             }
         })
         .collect();
-    let profile = match design.actuation.profile {
-        Profile::Exponential { penetration_depth } => {
-            PenetrationProfile::Exponential { penetration_depth }
-        }
-        Profile::Linear {} => PenetrationProfile::Linear,
-        Profile::Uniform {} => PenetrationProfile::Uniform,
-        Profile::Gradient {} => PenetrationProfile::Gradient,
-    };
+    let profile = design.actuation.profile.to_fem();
     let model = ShellModel::new(
         mesh,
         design.geometry.thickness(),

@@ -289,24 +289,17 @@ impl Axis {
 }
 
 impl Support {
-    /// Which of the node's six degrees of freedom (ux, uy, uz, rx, ry, rz) the support fixes.
-    /// For `symmetric` with normal n: u_n and the rotations about the two other axes.
-    pub fn fixed_dofs(&self) -> [bool; 6] {
+    /// The solver's support kind (its `fixed_dofs` says which DOFs are fixed). For
+    /// `symmetric` the normal defaults to z.
+    pub fn fem_kind(&self) -> lce_fem::model::SupportKind {
+        use lce_fem::model::SupportKind as K;
         match self.kind {
-            SupportKind::Clamped => [true; 6],
-            SupportKind::Pinned => [true, true, true, false, false, false],
-            SupportKind::Free => [false; 6],
-            SupportKind::Symmetric => {
-                let n = self.normal.unwrap_or(Axis::Z).index();
-                let mut f = [false; 6];
-                f[n] = true;
-                for a in 0..3 {
-                    if a != n {
-                        f[3 + a] = true;
-                    }
-                }
-                f
-            }
+            SupportKind::Clamped => K::Clamped,
+            SupportKind::Pinned => K::Pinned,
+            SupportKind::Free => K::Free,
+            SupportKind::Symmetric => K::Symmetric {
+                normal: self.normal.unwrap_or(Axis::Z).index(),
+            },
         }
     }
 }
@@ -716,33 +709,14 @@ impl Profile {
         }
     }
 
-    /// The profile f(zeta), zeta in [-h/2, h/2].
-    pub fn value(&self, zeta: f64, h: f64) -> f64 {
-        match self {
-            Profile::Exponential { penetration_depth } => {
-                (-(0.5 * h - zeta) / penetration_depth).exp()
-            }
-            Profile::Linear {} => 0.5 + zeta / h,
-            Profile::Uniform {} => 1.0,
-            Profile::Gradient {} => 2.0 * zeta / h,
-        }
-    }
-
-    /// Through-thickness moments of the profile: (int f dzeta, int f zeta dzeta) over
-    /// [-h/2, h/2], in closed form.
-    pub fn moments(&self, h: f64) -> (f64, f64) {
-        match self {
-            Profile::Exponential {
-                penetration_depth: d,
-            } => {
-                let e = (-h / d).exp();
-                let m0 = d * (1.0 - e);
-                let m1 = 0.5 * h * d * (1.0 - e) - d * d + d * (h + d) * e;
-                (m0, m1)
-            }
-            Profile::Linear {} => (0.5 * h, h * h / 12.0),
-            Profile::Uniform {} => (h, 0.0),
-            Profile::Gradient {} => (0.0, h * h / 6.0),
+    /// The solver's profile (its `moments` are the closed-form thickness integrals).
+    pub fn to_fem(&self) -> lce_fem::section::PenetrationProfile {
+        use lce_fem::section::PenetrationProfile as P;
+        match *self {
+            Profile::Exponential { penetration_depth } => P::Exponential { penetration_depth },
+            Profile::Linear {} => P::Linear,
+            Profile::Uniform {} => P::Uniform,
+            Profile::Gradient {} => P::Gradient,
         }
     }
 }
@@ -1611,9 +1585,13 @@ fn describe(d: &Design) -> String {
         num(a.director_deg),
         profile
     );
-    let (m0, m1) = a.profile.moments(h);
-    let kappa = -12.0 / h.powi(3) * a.strain_parallel * m1;
-    let mean = a.strain_parallel * m0 / h;
+    let act = lce_fem::section::Actuation {
+        strain_parallel: a.strain_parallel,
+        strain_perpendicular: a.strain_perpendicular,
+        profile: a.profile.to_fem(),
+    };
+    let kappa = act.strip_curvature(h);
+    let mean = act.strip_mean_strain(h);
     let radius = if kappa != 0.0 {
         format!(", radius {}", sig(1.0 / kappa.abs()))
     } else {
@@ -2124,11 +2102,11 @@ mod tests {
         ]);
         let d = parse(&text).unwrap();
         assert_eq!(
-            d.supports[1].fixed_dofs(),
+            d.supports[1].fem_kind().fixed_dofs(),
             [false, true, false, true, false, true]
         );
         assert_eq!(
-            d.supports[0].fixed_dofs(),
+            d.supports[0].fem_kind().fixed_dofs(),
             [true, true, true, false, false, false]
         );
         assert_eq!(d.loads.len(), 3);
@@ -2191,31 +2169,6 @@ mod tests {
             "10 load steps",
         ] {
             assert!(s.contains(needle), "describe() lacks {needle:?}:\n{s}");
-        }
-    }
-
-    #[test]
-    fn profile_moments_match_quadrature() {
-        let h = 0.7;
-        for p in [
-            Profile::Exponential {
-                penetration_depth: 0.13,
-            },
-            Profile::Linear {},
-            Profile::Uniform {},
-            Profile::Gradient {},
-        ] {
-            let n = 20000;
-            let (mut m0, mut m1) = (0.0, 0.0);
-            for i in 0..n {
-                let z = -h / 2.0 + h * (i as f64 + 0.5) / n as f64;
-                let f = p.value(z, h);
-                m0 += f * h / n as f64;
-                m1 += f * z * h / n as f64;
-            }
-            let (a0, a1) = p.moments(h);
-            assert!((a0 - m0).abs() < 1e-7, "{p:?}: {a0} vs {m0}");
-            assert!((a1 - m1).abs() < 1e-7, "{p:?}: {a1} vs {m1}");
         }
     }
 

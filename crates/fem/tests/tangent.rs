@@ -10,11 +10,21 @@ use lce_fem::section::{Actuation, Material, PenetrationProfile};
 use nalgebra::Vector3;
 use rand::{Rng, SeedableRng};
 
+/// The test plate, clamped at x = 0.
 fn model(nx: usize, ny: usize) -> ShellModel {
+    plate(nx, ny, true)
+}
+
+/// A 10 × 3 lit plate with an oblique director, clamped at x = 0 or not supported at all.
+fn plate(nx: usize, ny: usize, clamped: bool) -> ShellModel {
     let mesh = Mesh::rectangle(10.0, 3.0, nx, ny, CellKind::Tri);
-    let clamp = Support {
-        nodes: mesh.edges["x_min"].clone(),
-        kind: SupportKind::Clamped,
+    let supports: Vec<Support> = if clamped {
+        vec![Support {
+            nodes: mesh.edges["x_min"].clone(),
+            kind: SupportKind::Clamped,
+        }]
+    } else {
+        Vec::new()
     };
     ShellModel::new(
         mesh,
@@ -31,7 +41,7 @@ fn model(nx: usize, ny: usize) -> ShellModel {
             },
         },
         30.0,
-        &[clamp],
+        &supports,
         &[],
     )
     .unwrap()
@@ -250,26 +260,7 @@ fn rigid_motion_restraint_check() {
 #[test]
 fn assembled_energy_and_force_are_objective() {
     // no supports: every DOF is an equation, so the full internal force is visible
-    let mesh = Mesh::rectangle(10.0, 3.0, 4, 2, CellKind::Tri);
-    let model = ShellModel::new(
-        mesh,
-        0.5,
-        Material {
-            young: 100.0,
-            poisson: 0.3,
-        },
-        Actuation {
-            strain_parallel: -0.05,
-            strain_perpendicular: 0.02,
-            profile: PenetrationProfile::Exponential {
-                penetration_depth: 0.1,
-            },
-        },
-        30.0,
-        &[],
-        &[],
-    )
-    .unwrap();
+    let model = plate(4, 2, false);
     let mut rng = rand::rngs::StdRng::seed_from_u64(9);
     let state = deformed(&model, &mut rng);
     let illum: Vec<f64> = (0..model.n_cells())
