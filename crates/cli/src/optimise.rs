@@ -229,11 +229,7 @@ pub fn run(args: OptimiseArgs) -> Result<u8, CommandError> {
         .evaluate(&state.rho, state.warm_start.as_ref())
         .map_err(failed)?;
     let energies = pb.newton.assembler.element_energies().to_vec();
-    let (status, code) = match &stop {
-        StopReason::Converged { .. } => ("converged", 0),
-        StopReason::MaxIterations | StopReason::Interrupted => ("max_iterations", 0),
-        StopReason::SolveFailed { .. } => ("solve_failed", 1),
-    };
+    let (status, code) = status_of(&stop);
     let sum = |f: fn(&IterationLog) -> f64| history.iter().map(f).sum::<f64>();
     let timing = json!({
         "total_s": t0.elapsed().as_secs_f64(),
@@ -422,11 +418,7 @@ fn run_path(r: PathRun<'_>) -> Result<u8, CommandError> {
             r.pb.evaluate(&state.rho, state.warm_start.as_ref())
                 .map_err(failed)?;
         let energies = r.pb.newton.assembler.element_energies().to_vec();
-        let (status, code) = match &stop {
-            StopReason::Converged { .. } => ("converged", 0),
-            StopReason::MaxIterations | StopReason::Interrupted => ("max_iterations", 0),
-            StopReason::SolveFailed { .. } => ("solve_failed", 1),
-        };
+        let (status, code) = status_of(&stop);
         worst = worst.max(code);
         let folder = format!("target-{:02}", k + 1);
         let sub = r.dir.join(&folder);
@@ -523,4 +515,13 @@ fn run_path(r: PathRun<'_>) -> Result<u8, CommandError> {
     .map_err(failed)?;
     eprintln!("results in {}", r.dir.display());
     Ok(worst)
+}
+
+/// SPEC §4 `status` and the exit status of a stopped optimisation.
+fn status_of(stop: &StopReason) -> (&'static str, u8) {
+    match stop {
+        StopReason::Converged { .. } => ("converged", 0),
+        StopReason::MaxIterations | StopReason::Interrupted => ("max_iterations", 0),
+        StopReason::SolveFailed { .. } => ("solve_failed", 1),
+    }
 }
