@@ -1,4 +1,4 @@
-//! End-to-end optimisation (issue 4, Must show a (position and fraction) and e): the tip position of a known
+//! End-to-end optimisation (issue 4, Must show a and e): the tip position of a known
 //! single-band pattern of area fraction S, computed by `simulate`, given as the target of
 //! `optimise`, is reached; every output file is written and follows SPEC §4.
 
@@ -81,9 +81,9 @@ fn optimise_reaches_the_tip_position_of_a_known_band_and_writes_every_output() {
     let extra = format!(
         r#",
   "objective": {{"kind": "position", "probe": "tip", "target": [{}, {}, {}]}},
-  "constraints": {{"illuminated_fraction_max": 0.5}},
+  "constraints": {{"illuminated_fraction_max": 0.5, "non_discreteness_max": 0.02}},
   "filter": {{"radius": 1.2, "projection": {{"eta": 0.5, "beta_max": 64.0}}}},
-  "optimizer": {{"method": "mma", "max_iterations": 250, "tolerance": 1e-5, "move_limit": 0.2}}"#,
+  "optimizer": {{"method": "mma", "max_iterations": 250, "tolerance": 1e-4, "move_limit": 0.2}}"#,
         target[0], target[1], target[2]
     );
     let opt = dir.join("opt.json");
@@ -115,7 +115,6 @@ fn optimise_reaches_the_tip_position_of_a_known_band_and_writes_every_output() {
         assert!(r.get(k).is_some(), "result.json lacks '{k}'");
     }
     assert_eq!(r["command"], "optimise");
-    assert!(["converged", "max_iterations"].contains(&r["status"].as_str().unwrap()));
     let pos: Vec<f64> = r["probes"]["tip"]["position"]
         .as_array()
         .unwrap()
@@ -138,9 +137,10 @@ fn optimise_reaches_the_tip_position_of_a_known_band_and_writes_every_output() {
         "tip error {err} (target {target:?}, reached {pos:?})"
     );
     assert!(frac <= 0.5 + 1e-3, "fraction {frac}");
-    // issue 4 asks for non-discreteness <= 0.02; the current driver ends near 0.1 on this
-    // problem (grey cells tune the tip position), so only the range is asserted here
-    assert!((0.0..=1.0).contains(&nd), "non-discreteness {nd}");
+    // without the non-discreteness bound this problem ends near 0.1 (grey cells tune the
+    // tip position); with it the pattern is a crisp band
+    assert!(nd <= 0.02, "non-discreteness {nd}");
+    assert_eq!(r["status"], "converged", "{}", r["stop"]);
     // every output, valid images of the expected size
     for f in ["pattern.csv", "history.csv", "shape.vtu"] {
         assert!(out.join(f).metadata().unwrap().len() > 50, "{f}");

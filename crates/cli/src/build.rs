@@ -199,11 +199,10 @@ pub fn pattern_stats(mesh: &Mesh, level: &[f64]) -> PatternStats {
     } else {
         c = [f64::NAN, f64::NAN];
     }
-    let n = level.len().max(1) as f64;
     PatternStats {
         illuminated_fraction: lit / total,
         center: c,
-        non_discreteness: 4.0 / n * level.iter().map(|l| l * (1.0 - l)).sum::<f64>(),
+        non_discreteness: lce_opt::problem::non_discreteness(level),
     }
 }
 

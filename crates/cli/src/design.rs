@@ -408,6 +408,10 @@ pub enum Objective {
 pub struct Constraints {
     /// S in sum(I_e A_e)/sum(A_e) <= S.
     pub illuminated_fraction_max: f64,
+    /// Optional bound on the non-discreteness 4/n sum I_e (1 - I_e) of the final pattern,
+    /// imposed by MMA at the final beta (absent: no bound).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub non_discreteness_max: Option<f64>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -1385,6 +1389,21 @@ fn validate(d: &Design, file: &Path) -> Check {
                 format!("must be in (0, 1] (got {})", num(s)),
             );
         }
+        if let Some(nd) = k.non_discreteness_max {
+            c.finite("constraints.non_discreteness_max", nd)?;
+            if !(nd > 0.0 && nd <= 1.0) {
+                return c.fail(
+                    "constraints.non_discreteness_max",
+                    format!("must be in (0, 1] (got {})", num(nd)),
+                );
+            }
+            if d.optimizer.as_ref().map(|o| o.method) == Some(OptimizerMethod::Oc) {
+                return c.fail(
+                    "constraints.non_discreteness_max",
+                    "needs optimizer.method \"mma\" (OC handles the area constraint only)",
+                );
+            }
+        }
     }
 
     // filter
@@ -1748,6 +1767,13 @@ fn describe(d: &Design) -> String {
             "constraint:   illuminated area fraction <= {}",
             num(k.illuminated_fraction_max)
         );
+        if let Some(nd) = k.non_discreteness_max {
+            let _ = writeln!(
+                w,
+                "constraint:   non-discreteness <= {} at the final beta",
+                num(nd)
+            );
+        }
     }
     if let Some(f) = &d.filter {
         let _ = writeln!(
@@ -2320,6 +2346,17 @@ mod tests {
             &["field 'material'", "missing field `poisson`"],
         ));
         // 18. other ranges
+        msgs.push(expect_err(
+            &with(&[("constraints.non_discreteness_max", json!(1.5))]),
+            &["field 'constraints.non_discreteness_max'", "(0, 1]"],
+        ));
+        msgs.push(expect_err(
+            &with(&[
+                ("constraints.non_discreteness_max", json!(0.02)),
+                ("optimizer.method", json!("oc")),
+            ]),
+            &["field 'constraints.non_discreteness_max'", "mma"],
+        ));
         msgs.push(expect_err(
             &with(&[("constraints.illuminated_fraction_max", json!(0.0))]),
             &["field 'constraints.illuminated_fraction_max'", "(0, 1]"],

@@ -112,16 +112,16 @@ pub fn problem(path: &Path, d: &Design, beta: f64) -> Result<IlluminationProblem
     .map_err(failed)?;
     let projection =
         HeavisideProjection::new(eta, beta).map_err(|e| bad(path, "--beta", &e.to_string()))?;
-    let mut settings = build::newton_settings(d);
-    settings.tolerance = settings.tolerance.min(1e-12);
-    Ok(IlluminationProblem::new(
+    let mut pb = IlluminationProblem::new(
         model,
         objective,
         filter,
         projection,
         fraction_max,
-        settings,
-    ))
+        build::newton_settings(d),
+    );
+    pb.non_discreteness_max = d.constraints.as_ref().and_then(|c| c.non_discreteness_max);
+    Ok(pb)
 }
 
 pub fn run(
@@ -139,7 +139,10 @@ pub fn run(
         return Err(bad(path, "--step", "must be in (0, 0.1)"));
     }
     let mut pb = problem(path, &d, beta)?;
+    // finite differences of the discrete objective need equilibria far tighter than the
+    // optimisation does (docs/theory.md §8): every solve converges to the noise floor
     pb.warm_predictor = false;
+    pb.newton.settings.tolerance = pb.newton.settings.tolerance.min(1e-12);
     let n = pb.model.n_cells();
     let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
     let rho: Vec<f64> = (0..n).map(|_| rng.random_range(0.3..0.7)).collect();
@@ -158,11 +161,15 @@ pub fn run(
         .constraint_gradient
         .iter()
         .fold(0.0f64, |m, v| m.max(v.abs()));
+    let ndmax = base
+        .non_discreteness_gradient
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()));
     let picks = sample(&mut rng, n, samples.min(n)).into_vec();
-    let (mut obj_err, mut con_err) = (0.0f64, 0.0f64);
+    let (mut obj_err, mut con_err, mut nd_err) = (0.0f64, 0.0f64, 0.0f64);
     let mut rows = Vec::new();
     for &e in &picks {
-        let mut vals = [(0.0, 0.0); 2];
+        let mut vals = [(0.0, 0.0, 0.0); 2];
         for (k, sgn) in [1.0, -1.0].into_iter().enumerate() {
             let mut r = rho.clone();
             r[e] += sgn * step;
@@ -172,23 +179,30 @@ pub fn run(
                     "the perturbed equilibrium at element {e} did not converge"
                 )));
             }
-            vals[k] = (ev.objective, ev.constraint);
+            vals[k] = (ev.objective, ev.constraint, ev.non_discreteness);
         }
         let fd_obj = (vals[0].0 - vals[1].0) / (2.0 * step);
         let fd_con = (vals[0].1 - vals[1].1) / (2.0 * step);
+        let fd_nd = (vals[0].2 - vals[1].2) / (2.0 * step);
         let (ga, gc) = (base.objective_gradient[e], base.constraint_gradient[e]);
+        let gn = base.non_discreteness_gradient[e];
+        if gn.abs() > 1e-3 * ndmax {
+            nd_err = nd_err.max((fd_nd - gn).abs() / gn.abs());
+        }
         if ga.abs() > 1e-3 * gmax {
             obj_err = obj_err.max((fd_obj - ga).abs() / ga.abs());
         }
         if gc.abs() > 1e-3 * cmax {
             con_err = con_err.max((fd_con - gc).abs() / gc.abs());
         }
-        rows.push(json!({"element": e, "adjoint": ga, "finite_difference": fd_obj, "constraint_adjoint": gc, "constraint_finite_difference": fd_con}));
+        rows.push(json!({"element": e, "adjoint": ga, "finite_difference": fd_obj, "constraint_adjoint": gc, "constraint_finite_difference": fd_con,
+                         "non_discreteness_gradient": gn, "non_discreteness_finite_difference": fd_nd}));
     }
     let line = json!({
-        "max_rel_error": obj_err.max(con_err),
+        "max_rel_error": obj_err.max(con_err).max(nd_err),
         "objective_max_rel_error": obj_err,
         "constraint_max_rel_error": con_err,
+        "non_discreteness_max_rel_error": nd_err,
         "samples": picks.len(),
         "step": step,
         "beta": beta,

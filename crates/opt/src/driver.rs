@@ -11,7 +11,7 @@ use lce_fem::FemError;
 
 use crate::mma::{MmaSettings, MmaState};
 use crate::oc::{oc_update, OcSettings};
-use crate::problem::IlluminationProblem;
+use crate::problem::{DesignEvaluation, IlluminationProblem};
 use crate::projection::{Continuation, HeavisideProjection};
 use crate::OptError;
 
@@ -55,8 +55,9 @@ pub struct IterationLog {
 /// Why the loop stopped.
 #[derive(Debug, Clone, PartialEq)]
 pub enum StopReason {
-    /// At the final β (after at least `min_interval` iterations there): the design change or
-    /// the relative objective change fell below the tolerance (`criterion` says which).
+    /// At the final β: a position target reached within tolerance × L by a feasible design,
+    /// or (after at least `min_interval` iterations there) the design change or the relative
+    /// objective change below the tolerance (`criterion` says which).
     Converged {
         criterion: &'static str,
     },
@@ -132,8 +133,30 @@ pub enum DriverError {
     Opt(#[from] OptError),
 }
 
-fn non_discreteness(level: &[f64]) -> f64 {
-    4.0 / level.len().max(1) as f64 * level.iter().map(|l| l * (1.0 - l)).sum::<f64>()
+/// The history line of the iteration just counted in `state`.
+fn iteration_log(
+    state: &DriverState,
+    ev: &DesignEvaluation,
+    change: f64,
+    kkt_residual: f64,
+    t0: Instant,
+    t_eval: f64,
+    update_s: f64,
+) -> IterationLog {
+    IterationLog {
+        iteration: state.iteration,
+        objective: ev.objective,
+        constraint: ev.constraint,
+        change,
+        non_discreteness: ev.non_discreteness,
+        beta: state.beta,
+        kkt_residual,
+        newton_iterations: ev.equilibrium.iterations,
+        seconds: t0.elapsed().as_secs_f64(),
+        fem_s: t_eval - ev.adjoint_s,
+        adjoint_s: ev.adjoint_s,
+        update_s,
+    }
 }
 
 /// Run the loop from `state` until a stop criterion; `on_iteration` sees every line and may
@@ -146,12 +169,29 @@ pub fn optimise(
 ) -> Result<StopReason, DriverError> {
     let n = state.rho.len();
     let (xmin, xmax) = (vec![0.0; n], vec![1.0; n]);
-    let mut mma = MmaSettings::new(1);
-    mma.move_limit = settings.move_limit;
     let oc = OcSettings {
         move_limit: settings.move_limit,
         ..Default::default()
     };
+    let m = 1 + problem.non_discreteness_max.is_some() as usize;
+    if state.mma.m != m {
+        if state.mma.iteration > 0 {
+            return Err(OptError::Configuration(format!(
+                "the optimiser state has {} constraints, the problem {m}",
+                state.mma.m
+            ))
+            .into());
+        }
+        state.mma = MmaState::new(n, m);
+    }
+    if m > 1 && settings.method == Method::Oc {
+        return Err(OptError::Configuration(
+            "OC handles the area constraint only; a non-discreteness bound needs MMA".into(),
+        )
+        .into());
+    }
+    let mut mma = MmaSettings::new(m);
+    mma.move_limit = settings.move_limit;
     while state.iteration < settings.max_iterations {
         let t0 = Instant::now();
         problem.projection = HeavisideProjection::new(problem.projection.eta, state.beta)?;
@@ -172,14 +212,47 @@ pub fn optimise(
         if state.objective_scale == 0.0 {
             state.objective_scale = ev.objective.abs().max(1e-12) / 10.0;
         }
+        let final_beta = settings.continuation.next_beta(state.beta).is_none();
+        // a position target reached within tolerance × L by a feasible design at the final β
+        // (not with a transition penalty, whose minimum is unknown): stop before updating
+        let feasible = ev.constraint <= 0.0
+            && problem
+                .non_discreteness_max
+                .is_none_or(|b| ev.non_discreteness <= b);
+        let reached = problem.transition.is_none()
+            && problem
+                .objective
+                .relative_distance(ev.objective)
+                .is_some_and(|d| d < settings.tolerance);
+        if final_beta && feasible && reached {
+            state.last_objective = Some(ev.objective);
+            state.iteration += 1;
+            state.iterations_at_beta += 1;
+            let log = iteration_log(state, &ev, 0.0, f64::NAN, t0, t_eval, 0.0);
+            on_iteration(&log, state);
+            return Ok(StopReason::Converged {
+                criterion: "distance to the target",
+            });
+        }
         // update
         let t1 = Instant::now();
         let old = state.rho.clone();
         let s = state.objective_scale;
         let df0: Vec<f64> = ev.objective_gradient.iter().map(|g| g / s).collect();
         let fmax = problem.fraction_max;
-        let g = [ev.constraint / fmax];
-        let dg: Vec<f64> = ev.constraint_gradient.iter().map(|g| g / fmax).collect();
+        let mut g = vec![ev.constraint / fmax];
+        let mut dg: Vec<f64> = ev.constraint_gradient.iter().map(|g| g / fmax).collect();
+        if let Some(nd_max) = problem.non_discreteness_max {
+            // ND/ND_max − 1 ≤ 0, switched on at the final β (before it the projection cannot
+            // make the filtered field discrete; the row stays, inactive, to keep m fixed)
+            if final_beta {
+                g.push(ev.non_discreteness / nd_max - 1.0);
+                dg.extend(ev.non_discreteness_gradient.iter().map(|d| d / nd_max));
+            } else {
+                g.push(-1.0);
+                dg.extend(std::iter::repeat_n(0.0, n));
+            }
+        }
         let kkt = match settings.method {
             Method::Mma => {
                 let step = state.mma.update(
@@ -218,22 +291,8 @@ pub fn optimise(
         state.last_objective = Some(ev.objective);
         state.iteration += 1;
         state.iterations_at_beta += 1;
-        let log = IterationLog {
-            iteration: state.iteration,
-            objective: ev.objective,
-            constraint: ev.constraint,
-            change,
-            non_discreteness: non_discreteness(&ev.illumination),
-            beta: state.beta,
-            kkt_residual: kkt,
-            newton_iterations: ev.equilibrium.iterations,
-            seconds: t0.elapsed().as_secs_f64(),
-            fem_s: t_eval - ev.adjoint_s,
-            adjoint_s: ev.adjoint_s,
-            update_s,
-        };
-        let settled = settings.continuation.next_beta(state.beta).is_none()
-            && state.iterations_at_beta >= settings.continuation.min_interval;
+        let log = iteration_log(state, &ev, change, kkt, t0, t_eval, update_s);
+        let settled = final_beta && state.iterations_at_beta >= settings.continuation.min_interval;
         let criterion = if change < settings.tolerance {
             Some("design change")
         } else if rel_obj < settings.tolerance {

@@ -75,6 +75,11 @@ pub enum OptError {
         value: f64,
     },
 
+    /// The optimiser and the problem do not fit together (e.g. a state saved with another
+    /// number of constraints, or a constraint the chosen method cannot handle).
+    #[error("{0}")]
+    Configuration(String),
+
     /// The MMA subproblem solver did not return a usable solution.
     #[error("MMA subproblem solver failed: {0}")]
     Subproblem(String),

@@ -69,6 +69,16 @@ impl Objective {
         }
     }
 
+    /// For a position objective, the distance to the target relative to L, √J (its minimum
+    /// 0 is known, so reaching it is a stopping criterion); None for objectives without a
+    /// known minimum.
+    pub fn relative_distance(&self, value: f64) -> Option<f64> {
+        match self {
+            Objective::Position { .. } => Some(value.max(0.0).sqrt()),
+            Objective::TipDisplacement { .. } => None,
+        }
+    }
+
     /// The quantity a user reads: the distance |x_p - target| or the mean displacement.
     pub fn reported(&self, value: f64) -> f64 {
         match self {

@@ -22,9 +22,18 @@ pub struct DesignEvaluation {
     /// dg/dρ
     pub constraint_gradient: Vec<f64>,
     pub illumination: Vec<f64>,
+    /// Non-discreteness ND = 4/n Σ_e I_e (1 − I_e) (SPEC §4) and dND/dρ.
+    pub non_discreteness: f64,
+    pub non_discreteness_gradient: Vec<f64>,
     pub equilibrium: Equilibrium,
     /// Wall time of the adjoint solve and gradient assembly, seconds.
     pub adjoint_s: f64,
+}
+
+/// Non-discreteness of an illumination field, ND = 4/n Σ_e I_e (1 − I_e) (SPEC §4): 0 for a
+/// 0/1 pattern, 1 for I ≡ 1/2.
+pub fn non_discreteness(level: &[f64]) -> f64 {
+    4.0 / level.len().max(1) as f64 * level.iter().map(|l| l * (1.0 - l)).sum::<f64>()
 }
 
 /// ρ → I = P(F(ρ)) with its filter, projection and the area weights.
@@ -44,6 +53,9 @@ pub struct IlluminationProblem {
     /// Transition penalty γ Σ_e (ρ_e − ρ̂_e)² towards the previous pattern ρ̂ of a path
     /// (SPEC §2), added to the objective with its gradient 2γ(ρ − ρ̂).
     pub transition: Option<(Vec<f64>, f64)>,
+    /// Upper bound of the non-discreteness ND, a second constraint ND − bound ≤ 0 that the
+    /// driver switches on at the final β (None: no such constraint).
+    pub non_discreteness_max: Option<f64>,
     area_weight: Vec<f64>,
 }
 
@@ -69,6 +81,7 @@ impl IlluminationProblem {
             newton,
             warm_predictor: true,
             transition: None,
+            non_discreteness_max: None,
             area_weight,
         }
     }
@@ -134,8 +147,15 @@ impl IlluminationProblem {
         };
         let constraint = self.fraction(&level) - self.fraction_max;
         let constraint_gradient = self.pull_back(&filtered, &self.area_weight);
+        let d_nd: Vec<f64> = level
+            .iter()
+            .map(|l| 4.0 / level.len() as f64 * (1.0 - 2.0 * l))
+            .collect();
+        let non_discreteness_gradient = self.pull_back(&filtered, &d_nd);
         let adjoint_s = t_adj.elapsed().as_secs_f64();
         Ok(DesignEvaluation {
+            non_discreteness: non_discreteness(&level),
+            non_discreteness_gradient,
             adjoint_s,
             objective,
             objective_gradient,
