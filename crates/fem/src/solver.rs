@@ -315,7 +315,6 @@ impl Newton {
         let reference = (f_ref * lambda).max(1e-300);
         let mut residuals = Vec::new();
         let mut energy0 = None;
-        let mut last_energy = f64::INFINITY;
         for it in 0..=s.max_iterations {
             let t = Instant::now();
             let reuse_first = std::mem::take(&mut self.reuse_first);
@@ -340,18 +339,16 @@ impl Newton {
             if !(it == 0 && reuse_first) {
                 self.linear.factorize_tangent(&self.assembler)?;
             }
-            let energy_ok = last_energy <= s.tolerance * energy0.unwrap_or(f64::INFINITY);
             let fresh_tangent = it > 0 || (predictor_lambda.is_none() && !reuse_first);
             // reference: the applied load, floored by the element force scale so that the
             // tolerance never asks for less than the round-off of the assembly
             let reference = reference.max(ev.element_force_norm);
             let small = rn <= s.tolerance * reference || rn <= self.noise_floor;
-            if small && fresh_tangent && (it == 0 || energy_ok || rn <= self.noise_floor) {
-                return Ok((true, residuals));
-            }
-            if it == s.max_iterations || rn > 1e6 * residuals[0].max(reference) {
+            if rn > 1e6 * residuals[0].max(reference) {
                 return Ok((false, residuals));
             }
+            // the correction with the current factorisation; its energy |Δu·r| is the
+            // second convergence measure (a triangular solve, so testing it costs no assembly)
             let mut delta: Vec<f64> = ev.residual.iter().map(|r| -r).collect();
             match self.linear.solve(&mut delta) {
                 Ok(()) => {}
@@ -366,8 +363,14 @@ impl Newton {
                 .map(|(d, r)| d * r)
                 .sum::<f64>()
                 .abs();
-            energy0.get_or_insert(e);
-            last_energy = e;
+            let e0 = *energy0.get_or_insert(e);
+            let energy_ok = e <= s.tolerance * e0;
+            if small && fresh_tangent && (it == 0 || energy_ok || rn <= self.noise_floor) {
+                return Ok((true, residuals));
+            }
+            if it == s.max_iterations {
+                return Ok((false, residuals));
+            }
             // rigid-body mode: a huge correction means the model is not supported
             let dmax = delta.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             if dmax > 1e8 * model.mesh.element_size.max(1.0) {

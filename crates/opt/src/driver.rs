@@ -133,6 +133,29 @@ pub enum DriverError {
     Opt(#[from] OptError),
 }
 
+/// The objective as MMA sees it, scaled to 10 at the first iteration (J₁ = 10 s). A squared
+/// distance J = |x_p − x*|²/L² (+ the transition penalty) is passed as 10 √(J/J₁): the same
+/// minimisers, but a gradient that does not vanish at a reached target, so that MMA's
+/// separable approximation keeps its curvature there instead of letting the step run to the
+/// asymptotes (docs/theory.md §9).
+fn mma_objective(problem: &IlluminationProblem, ev: &DesignEvaluation, s: f64) -> (f64, Vec<f64>) {
+    if problem.objective.relative_distance(ev.objective).is_some() {
+        let j1 = 10.0 * s;
+        let r = (ev.objective.max(1e-300) / j1).sqrt();
+        let df0 = ev
+            .objective_gradient
+            .iter()
+            .map(|g| 10.0 * g / (2.0 * r * j1))
+            .collect();
+        (10.0 * r, df0)
+    } else {
+        (
+            ev.objective / s,
+            ev.objective_gradient.iter().map(|g| g / s).collect(),
+        )
+    }
+}
+
 /// The history line of the iteration just counted in `state`.
 fn iteration_log(
     state: &DriverState,
@@ -238,7 +261,7 @@ pub fn optimise(
         let t1 = Instant::now();
         let old = state.rho.clone();
         let s = state.objective_scale;
-        let df0: Vec<f64> = ev.objective_gradient.iter().map(|g| g / s).collect();
+        let (f0, df0) = mma_objective(problem, &ev, s);
         let fmax = problem.fraction_max;
         let mut g = vec![ev.constraint / fmax];
         let mut dg: Vec<f64> = ev.constraint_gradient.iter().map(|g| g / fmax).collect();
@@ -255,16 +278,10 @@ pub fn optimise(
         }
         let kkt = match settings.method {
             Method::Mma => {
-                let step = state.mma.update(
-                    &mma,
-                    &mut state.rho,
-                    &xmin,
-                    &xmax,
-                    ev.objective / s,
-                    &df0,
-                    &g,
-                    &dg,
-                )?;
+                let step =
+                    state
+                        .mma
+                        .update(&mma, &mut state.rho, &xmin, &xmax, f0, &df0, &g, &dg)?;
                 step.kkt_residual
             }
             Method::Oc => {
