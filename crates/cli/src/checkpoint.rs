@@ -3,6 +3,16 @@
 //! a stopped run and ends with the same design as an uninterrupted one. Floats are written
 //! with shortest round-trip formatting and read back exactly (serde_json float_roundtrip);
 //! NaN is stored as null.
+//!
+//! A path run (SPEC §2) adds a `path` object: the index of the target being optimised and,
+//! per finished target, what later targets and the path outputs need (its design ρ, the
+//! anchor of the next target's transition penalty; its illumination and deformed node
+//! positions, for path.png and path.gif; its row of result.json). `driver`, `mma` and
+//! `history` are then those of the current target. A checkpoint without `path` is a
+//! single-objective one, as written before path runs could be resumed.
+//!
+//! `checksum` (FNV-1a, 64 bit, over the compact JSON text of everything else) detects a
+//! damaged file; checkpoints written before it existed have none and are read unchecked.
 
 use std::path::Path;
 
@@ -112,17 +122,85 @@ fn log_from(v: &Value) -> anyhow::Result<IterationLog> {
     })
 }
 
-/// Write checkpoint.json atomically.
+/// A finished target of a path run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FinishedTarget {
+    /// Its row of the top-level result.json `targets` (folder, target, position, error, ..).
+    pub row: Value,
+    /// Its optimised design variables (the next target's warm start and penalty anchor).
+    pub rho: Vec<f64>,
+    /// Its illumination levels per cell.
+    pub illumination: Vec<f64>,
+    /// Deformed positions of all nodes at its equilibrium.
+    pub positions: Vec<[f64; 3]>,
+}
+
+/// Where a path run stands.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct PathProgress {
+    /// Index (from 0) of the target being optimised; the number of targets once all are done.
+    pub target: usize,
+    /// The targets before it, in order.
+    pub finished: Vec<FinishedTarget>,
+}
+
+impl PathProgress {
+    /// Iterations of the finished targets.
+    pub fn iterations_done(&self) -> usize {
+        self.finished
+            .iter()
+            .map(|f| f.row["iterations"].as_u64().unwrap_or(0) as usize)
+            .sum()
+    }
+}
+
+fn finished_json(f: &FinishedTarget) -> Value {
+    let p: Vec<f64> = f.positions.iter().flatten().copied().collect();
+    json!({"row": f.row, "rho": vec(&f.rho), "illumination": vec(&f.illumination), "positions": vec(&p)})
+}
+
+fn finished_from(v: &Value) -> anyhow::Result<FinishedTarget> {
+    let p = get_v(v, "positions")?;
+    if p.len() % 3 != 0 {
+        return Err(anyhow!("'positions' is not a list of points"));
+    }
+    if !v["row"].is_object() {
+        return Err(anyhow!("'row' is not an object"));
+    }
+    Ok(FinishedTarget {
+        row: v["row"].clone(),
+        rho: get_v(v, "rho")?,
+        illumination: get_v(v, "illumination")?,
+        positions: p.chunks(3).map(|c| [c[0], c[1], c[2]]).collect(),
+    })
+}
+
+/// FNV-1a, 64 bit.
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ u64::from(*b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
+
+fn checksum_of(v: &Value) -> anyhow::Result<String> {
+    Ok(format!(
+        "{:016x}",
+        fnv1a(serde_json::to_string(v)?.as_bytes())
+    ))
+}
+
+/// Write checkpoint.json atomically; `path` for a path run.
 pub fn write(
     dir: &Path,
     design_path: &Path,
     design_text: &str,
     state: &DriverState,
     history: &[IterationLog],
+    path: Option<&PathProgress>,
 ) -> anyhow::Result<()> {
     let m = &state.mma;
     let mu = &m.multipliers;
-    let v = json!({
+    let mut v = json!({
         "version": 1,
         "design_path": design_path.display().to_string(),
         "design": design_text,
@@ -141,6 +219,13 @@ pub fn write(
         },
         "history": history.iter().map(log_json).collect::<Vec<_>>(),
     });
+    if let Some(p) = path {
+        v["path"] = json!({
+            "target": p.target,
+            "finished": p.finished.iter().map(finished_json).collect::<Vec<_>>(),
+        });
+    }
+    v["checksum"] = json!(checksum_of(&v)?);
     atomic::write_atomic(&dir.join(FILE), serde_json::to_string(&v)?.as_bytes())?;
     Ok(())
 }
@@ -151,17 +236,40 @@ pub struct Checkpoint {
     pub design_text: String,
     pub state: DriverState,
     pub history: Vec<IterationLog>,
+    /// Progress of a path run (None for a single-objective run).
+    pub path: Option<PathProgress>,
 }
 
+/// Read DIR/checkpoint.json; a damaged or incomplete file is an error that names it.
 pub fn read(dir: &Path) -> anyhow::Result<Checkpoint> {
     let path = dir.join(FILE);
     let text = std::fs::read_to_string(&path)
         .with_context(|| format!("cannot read {}", path.display()))?;
-    let v: Value = serde_json::from_str(&text)
-        .with_context(|| format!("{}: not a checkpoint", path.display()))?;
+    let mut v: Value = serde_json::from_str(&text).with_context(|| {
+        format!(
+            "{}: not a checkpoint, or a damaged one (invalid JSON)",
+            path.display()
+        )
+    })?;
+    if !v.is_object() {
+        return Err(anyhow!("{}: not a checkpoint", path.display()));
+    }
     if v["version"] != 1 {
         return Err(anyhow!("{}: unknown checkpoint version", path.display()));
     }
+    if let Some(stored) = v.as_object_mut().and_then(|o| o.remove("checksum")) {
+        let actual = checksum_of(&v)?;
+        if stored.as_str() != Some(actual.as_str()) {
+            return Err(anyhow!(
+                "{}: the checkpoint is damaged (its checksum does not match its contents)",
+                path.display()
+            ));
+        }
+    }
+    parse(&v).with_context(|| format!("{}: damaged checkpoint", path.display()))
+}
+
+fn parse(v: &Value) -> anyhow::Result<Checkpoint> {
     let d = &v["driver"];
     let mv = &v["mma"];
     let mu = &mv["multipliers"];
@@ -214,7 +322,24 @@ pub fn read(dir: &Path) -> anyhow::Result<Checkpoint> {
         .iter()
         .map(log_from)
         .collect::<anyhow::Result<Vec<_>>>()?;
+    let path = match &v["path"] {
+        Value::Null => None,
+        p => Some(PathProgress {
+            target: get_u(p, "target")?,
+            finished: p["finished"]
+                .as_array()
+                .ok_or_else(|| anyhow!("checkpoint: 'path.finished' is not an array"))?
+                .iter()
+                .enumerate()
+                .map(|(k, f)| {
+                    finished_from(f)
+                        .with_context(|| format!("checkpoint: finished target {}", k + 1))
+                })
+                .collect::<anyhow::Result<Vec<_>>>()?,
+        }),
+    };
     Ok(Checkpoint {
+        path,
         design_path: v["design_path"].as_str().unwrap_or_default().to_string(),
         design_text: v["design"]
             .as_str()
@@ -223,4 +348,128 @@ pub fn read(dir: &Path) -> anyhow::Result<Checkpoint> {
         state,
         history,
     })
+}
+
+fn expect_len(what: &str, got: usize, want: usize) -> anyhow::Result<()> {
+    if got == want {
+        Ok(())
+    } else {
+        Err(anyhow!("{what} has {got} entries, the design needs {want}"))
+    }
+}
+
+impl Checkpoint {
+    /// Does the checkpoint fit its design: `cells` design cells, `nodes` mesh nodes,
+    /// `targets` for a path objective (None otherwise), at most `max_iterations` per run
+    /// (per target for a path)? Catches a checkpoint that was edited or mixed up with another
+    /// run's before anything is computed from it.
+    pub fn check(
+        &self,
+        cells: usize,
+        nodes: usize,
+        targets: Option<&[[f64; 3]]>,
+        max_iterations: usize,
+    ) -> anyhow::Result<()> {
+        let s = &self.state;
+        expect_len("'driver.rho'", s.rho.len(), cells)?;
+        if let Some(ws) = &s.warm_start {
+            expect_len("'driver.warm_start'", ws.positions.len(), nodes)?;
+        }
+        if let Some(il) = &s.prev_illumination {
+            expect_len("'driver.prev_illumination'", il.len(), cells)?;
+        }
+        if s.warm_start.is_some() != s.prev_illumination.is_some() {
+            return Err(anyhow!(
+                "'driver.warm_start' and 'driver.prev_illumination' must be given together"
+            ));
+        }
+        let m = &s.mma;
+        if m.n != cells || m.m != 1 {
+            return Err(anyhow!(
+                "'mma' is for {} variables and {} constraints, the design has {cells} and 1",
+                m.n,
+                m.m
+            ));
+        }
+        for (k, x) in [
+            ("x_old1", &m.x_old1),
+            ("x_old2", &m.x_old2),
+            ("low", &m.low),
+            ("upp", &m.upp),
+        ] {
+            expect_len(&format!("'mma.{k}'"), x.len(), cells)?;
+        }
+        let mu = &m.multipliers;
+        if !mu.xsi.is_empty() || !mu.lambda.is_empty() {
+            expect_len("'mma.multipliers.xsi'", mu.xsi.len(), cells)?;
+            expect_len("'mma.multipliers.eta'", mu.eta.len(), cells)?;
+            for (k, x) in [
+                ("lambda", &mu.lambda),
+                ("y", &mu.y),
+                ("mu", &mu.mu),
+                ("s", &mu.s),
+            ] {
+                expect_len(&format!("'mma.multipliers.{k}'"), x.len(), 1)?;
+            }
+        }
+        if s.iteration > max_iterations {
+            return Err(anyhow!(
+                "it is at iteration {}, beyond optimizer.max_iterations = {max_iterations}",
+                s.iteration
+            ));
+        }
+        if self.history.len() != s.iteration
+            || self
+                .history
+                .iter()
+                .enumerate()
+                .any(|(k, l)| l.iteration != k + 1)
+        {
+            return Err(anyhow!(
+                "its history does not list iterations 1 to {}",
+                s.iteration
+            ));
+        }
+        match (&self.path, targets) {
+            (None, None) => Ok(()),
+            (Some(_), None) => Err(anyhow!(
+                "it is a path run's checkpoint, but the design's objective is not 'path'"
+            )),
+            (None, Some(_)) => Err(anyhow!(
+                "the design's objective is 'path', but the checkpoint has no 'path' progress"
+            )),
+            (Some(p), Some(t)) => {
+                if p.target > t.len() || p.finished.len() != p.target {
+                    return Err(anyhow!(
+                        "'path' is at target {} with {} finished targets, the design has {} targets",
+                        p.target + 1,
+                        p.finished.len(),
+                        t.len()
+                    ));
+                }
+                for (k, f) in p.finished.iter().enumerate() {
+                    let what = |x: &str| format!("finished target {}: '{x}'", k + 1);
+                    expect_len(&what("rho"), f.rho.len(), cells)?;
+                    expect_len(&what("illumination"), f.illumination.len(), cells)?;
+                    expect_len(&what("positions"), f.positions.len(), nodes)?;
+                    let row_target: Option<Vec<f64>> = f.row["target"]
+                        .as_array()
+                        .map(|a| a.iter().filter_map(Value::as_f64).collect());
+                    if row_target.as_deref() != Some(&t[k][..]) {
+                        return Err(anyhow!(
+                            "finished target {} is {}, the design's target {} is {:?}",
+                            k + 1,
+                            f.row["target"],
+                            k + 1,
+                            t[k]
+                        ));
+                    }
+                    if f.row["iterations"].as_u64().is_none() {
+                        return Err(anyhow!(what("row.iterations") + " is not a count"));
+                    }
+                }
+                Ok(())
+            }
+        }
+    }
 }

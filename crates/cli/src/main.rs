@@ -43,13 +43,17 @@ enum Command {
         /// Output folder (default out/<design name>/).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Continue the stopped run whose checkpoint.json is in this folder.
+        /// Continue the stopped run whose checkpoint.json is in this folder (results go
+        /// there too). With a design file as well, the checkpoint must belong to it.
         #[arg(long, conflicts_with = "out")]
         resume: Option<PathBuf>,
-        /// Write checkpoint.json every N iterations (0: never).
+        /// Write checkpoint.json every N iterations (0: never). A path objective counts the
+        /// iterations over the whole path and also writes one whenever a target is finished.
         #[arg(long, default_value_t = 10)]
         checkpoint_every: usize,
-        /// Stop after this many iterations, leaving a checkpoint to resume from.
+        /// Stop after this many iterations, counted from the start of the run (for a path
+        /// objective: summed over all targets, so the stop may fall inside a target), leaving
+        /// a checkpoint to resume from.
         #[arg(long)]
         stop_after: Option<usize>,
     },

@@ -6,10 +6,12 @@ use std::time::Instant;
 
 use anyhow::{anyhow, Context};
 use indicatif::{ProgressBar, ProgressStyle};
+use lce_fem::model::ShellState;
 use lce_opt::driver::{self, DriverSettings, DriverState, IterationLog, Method, StopReason};
-use lce_opt::projection::Continuation;
+use lce_opt::projection::{Continuation, HeavisideProjection};
 use serde_json::json;
 
+use crate::checkpoint::{Checkpoint, FinishedTarget, PathProgress};
 use crate::design::{self, OptimizerMethod};
 use crate::gradcheck::{problem, CommandError};
 use crate::{atomic, output, render};
@@ -42,10 +44,13 @@ pub struct OptimiseArgs {
     pub out: Option<PathBuf>,
     /// Continue the run whose checkpoint is in this folder (results go there too).
     pub resume: Option<PathBuf>,
-    /// Write checkpoint.json every N iterations (0: never).
+    /// Write checkpoint.json every N iterations (0: never); for a path objective N counts
+    /// the iterations over the whole path, and a checkpoint is also written whenever a target
+    /// is finished.
     pub checkpoint_every: usize,
-    /// Stop after this many iterations (counted from the start of the run), leaving a
-    /// checkpoint, e.g. to split a long run into batch jobs.
+    /// Stop after this many iterations (counted from the start of the run; for a path
+    /// objective summed over all targets), leaving a checkpoint, e.g. to split a long run
+    /// into batch jobs.
     pub stop_after: Option<usize>,
     /// No per-iteration lines (runs in parallel, e.g. an inverse-design sweep).
     pub quiet: bool,
@@ -60,7 +65,12 @@ pub fn run(args: OptimiseArgs) -> Result<u8, CommandError> {
         None => None,
     };
     let (path, design_text) = match (&resumed, &args.design) {
-        (Some(ck), _) => (PathBuf::from(&ck.design_path), ck.design_text.clone()),
+        (Some(ck), given) => {
+            if let (Some(given), Some(dir)) = (given, &args.resume) {
+                same_design(ck, given, dir)?;
+            }
+            (PathBuf::from(&ck.design_path), ck.design_text.clone())
+        }
         (None, Some(p)) => (
             p.clone(),
             std::fs::read_to_string(p).map_err(|e| CommandError {
@@ -120,21 +130,32 @@ pub fn run(args: OptimiseArgs) -> Result<u8, CommandError> {
         continuation: continuation(beta_max, opt.max_iterations),
     };
     let n = pb.model.n_cells();
+    let path_targets = match &d.objective {
+        Some(design::Objective::Path { targets, .. }) => Some(targets.as_slice()),
+        _ => None,
+    };
+    if let Some(ck) = &resumed {
+        ck.check(
+            n,
+            pb.model.mesh.n_nodes(),
+            path_targets,
+            settings.max_iterations,
+        )
+        .map_err(|e| CommandError {
+            code: 2,
+            error: anyhow!(
+                "{}: the checkpoint does not fit its design '{}': {e:#}",
+                dir.join(crate::checkpoint::FILE).display(),
+                d.name
+            ),
+        })?;
+    }
     if let Some(design::Objective::Path {
         probe,
         targets,
         transition_penalty,
     }) = &d.objective
     {
-        if resumed.is_some() || args.stop_after.is_some() {
-            return Err(CommandError {
-                code: 2,
-                error: anyhow!(
-                    "{}: path optimisations cannot be stopped and resumed yet",
-                    path.display()
-                ),
-            });
-        }
         let node = built
             .probes
             .iter()
@@ -151,24 +172,19 @@ pub fn run(args: OptimiseArgs) -> Result<u8, CommandError> {
             targets,
             gamma: *transition_penalty,
             t0,
+            design_path: path,
+            design_text: &design_text,
+            resume: resumed,
+            checkpoint_every: args.checkpoint_every,
+            stop_after: args.stop_after,
+            quiet: args.quiet,
         });
     }
     let (mut state, mut history) = match resumed {
-        Some(ck) => {
-            if ck.state.rho.len() != n {
-                return Err(CommandError {
-                    code: 2,
-                    error: anyhow!(
-                        "the checkpoint has {} design variables, the design {n}",
-                        ck.state.rho.len()
-                    ),
-                });
-            }
-            (ck.state, ck.history)
-        }
+        Some(ck) => (ck.state, ck.history),
         None => (DriverState::new(vec![pb.fraction_max; n], 1.0), Vec::new()),
     };
-    driver::restore_factorisation(&mut pb, &state).map_err(failed)?;
+    resume_problem(&mut pb, &state, &history)?;
     if state.iteration > 0 {
         eprintln!(
             "resuming at iteration {} (beta {})",
@@ -210,7 +226,7 @@ pub fn run(args: OptimiseArgs) -> Result<u8, CommandError> {
         let stop_now = args.stop_after.is_some_and(|k| log.iteration >= k);
         let due = args.checkpoint_every > 0 && log.iteration % args.checkpoint_every == 0;
         if stop_now || due {
-            if let Err(e) = crate::checkpoint::write(&dir, path, &design_text, st, &history) {
+            if let Err(e) = crate::checkpoint::write(&dir, path, &design_text, st, &history, None) {
                 checkpoint_error = Some(e);
                 return false;
             }
@@ -362,6 +378,49 @@ pub fn write_history(history: &[IterationLog], dir: &Path) -> anyhow::Result<()>
     Ok(())
 }
 
+/// `optimise DESIGN.json --resume DIR`: the checkpoint must belong to that design (same JSON
+/// contents, whatever the layout); otherwise the resumed run would silently continue another
+/// design's optimisation.
+fn same_design(ck: &Checkpoint, given: &Path, dir: &Path) -> Result<(), CommandError> {
+    let bad = |e: anyhow::Error| CommandError { code: 2, error: e };
+    let text = std::fs::read_to_string(given)
+        .map_err(|e| bad(anyhow!("{}: cannot read the file: {e}", given.display())))?;
+    let theirs: serde_json::Value = serde_json::from_str(&text)
+        .map_err(|e| bad(anyhow!("{}: not a JSON design file: {e}", given.display())))?;
+    let ours: serde_json::Value = serde_json::from_str(&ck.design_text).map_err(|e| {
+        bad(anyhow!(
+            "{}: damaged checkpoint, its design is not JSON: {e}",
+            dir.join(crate::checkpoint::FILE).display()
+        ))
+    })?;
+    if theirs != ours {
+        return Err(bad(anyhow!(
+            "{} belongs to another design: '{}' (from {}), not {} ('{}'); resume without the design file, or start a new run with --out",
+            dir.join(crate::checkpoint::FILE).display(),
+            ours["name"].as_str().unwrap_or("?"),
+            ck.design_path,
+            given.display(),
+            theirs["name"].as_str().unwrap_or("?"),
+        )));
+    }
+    Ok(())
+}
+
+/// Put the problem where the interrupted run had it: the factorisation the next warm start
+/// begins with, and the projection of the last iteration (used by the final evaluation even
+/// if no iteration is left to run).
+fn resume_problem(
+    pb: &mut lce_opt::problem::IlluminationProblem,
+    state: &DriverState,
+    history: &[IterationLog],
+) -> Result<(), CommandError> {
+    driver::restore_factorisation(pb, state).map_err(failed)?;
+    if let Some(last) = history.last() {
+        pb.projection = HeavisideProjection::new(pb.projection.eta, last.beta).map_err(failed)?;
+    }
+    Ok(())
+}
+
 /// Everything a path optimisation needs.
 struct PathRun<'a> {
     d: &'a design::Design,
@@ -373,53 +432,136 @@ struct PathRun<'a> {
     targets: &'a [[f64; 3]],
     gamma: f64,
     t0: Instant,
+    design_path: &'a Path,
+    design_text: &'a str,
+    /// The checkpoint to continue from (already checked against the design).
+    resume: Option<Checkpoint>,
+    checkpoint_every: usize,
+    /// Stop once this many iterations, summed over the targets, are done.
+    stop_after: Option<usize>,
+    quiet: bool,
+}
+
+/// The driver state a target starts from: the previous target's design and equilibrium
+/// (the β continuation restarts at 1: at the final β a discrete pattern has vanishing
+/// projection slopes and could not move), or the uniform design for the first target.
+fn start_of_target(
+    previous: Option<(&FinishedTarget, ShellState)>,
+    n: usize,
+    fraction_max: f64,
+) -> DriverState {
+    match previous {
+        None => DriverState::new(vec![fraction_max; n], 1.0),
+        Some((f, ws)) => {
+            let mut s = DriverState::new(f.rho.clone(), 1.0);
+            s.warm_start = Some(ws);
+            s.prev_illumination = Some(f.illumination.clone());
+            s
+        }
+    }
 }
 
 /// Path tracing (SPEC §2): one pattern per target, pattern k warm-started from pattern k−1
 /// (its design and its equilibrium; the β continuation restarts), with the transition penalty
 /// γ Σ_e (ρ_e − ρ_{k−1,e})² added to the position objective of target k.
-fn run_path(r: PathRun<'_>) -> Result<u8, CommandError> {
+///
+/// Checkpoints (`--checkpoint-every N`, `--stop-after K`) count iterations over the whole
+/// path: N and K refer to the sum of the iterations of the finished targets and of the
+/// current one. When checkpoints are on, one is also written whenever a target is finished
+/// (holding the next target's starting state), so that a resumed run never repeats a
+/// finished target.
+fn run_path(mut r: PathRun<'_>) -> Result<u8, CommandError> {
     let length = r.d.geometry.length_scale();
     let n = r.pb.model.n_cells();
-    let mut rows = Vec::new();
-    let mut wanted = Vec::new();
-    let mut reached = Vec::new();
-    let mut frames = Vec::new();
-    let mut previous: Option<(Vec<f64>, lce_fem::model::ShellState, Vec<f64>)> = None;
-    let mut worst = 0;
-    for (k, target) in r.targets.iter().enumerate() {
+    let n_targets = r.targets.len();
+    let (mut progress, mut resumed) = match r.resume.take() {
+        Some(ck) => (ck.path.unwrap_or_default(), Some((ck.state, ck.history))),
+        None => (PathProgress::default(), None),
+    };
+    if let Some((s, _)) = &resumed {
+        eprintln!(
+            "resuming at target {} of {n_targets}, its iteration {} (beta {}); {} iterations of the path done",
+            (progress.target + 1).min(n_targets),
+            s.iteration,
+            s.beta,
+            progress.iterations_done() + s.iteration
+        );
+    }
+    let (dir, design_path, design_text) = (r.dir, r.design_path, r.design_text);
+    let (every, stop_after, quiet) = (r.checkpoint_every, r.stop_after, r.quiet);
+    let max_iterations = r.settings.max_iterations;
+    let checkpoint = |st: &DriverState, h: &[IterationLog], p: &PathProgress| {
+        crate::checkpoint::write(dir, design_path, design_text, st, h, Some(p))
+            .map_err(|e| failed(format!("cannot write the checkpoint: {e:#}")))
+    };
+    let resume_hint = format!("continue with optimise --resume {}", dir.display());
+    // the equilibrium of the last finished target, when computed in this process (a resumed
+    // run has it as the warm start of the checkpoint's driver state)
+    let mut previous_state: Option<ShellState> = None;
+    while progress.target < n_targets {
+        let k = progress.target;
+        let target = r.targets[k];
         r.pb.objective = lce_opt::objective::Objective::Position {
             node: r.node,
-            target: *target,
+            target,
             length,
         };
-        let mut state = match &previous {
-            None => DriverState::new(vec![r.pb.fraction_max; n], 1.0),
-            Some((rho, ws, il)) => {
-                // the continuation restarts at β = 1: at the final β a discrete pattern has
-                // vanishing projection slopes and could not move
-                let mut s = DriverState::new(rho.clone(), 1.0);
-                s.warm_start = Some(ws.clone());
-                s.prev_illumination = Some(il.clone());
-                s
+        let (mut state, mut history) = match resumed.take() {
+            Some((s, h)) => {
+                resume_problem(r.pb, &s, &h)?;
+                (s, h)
+            }
+            None => {
+                let prev = progress.finished.last().zip(previous_state.take());
+                (start_of_target(prev, n, r.pb.fraction_max), Vec::new())
             }
         };
-        r.pb.transition = match (&previous, r.gamma > 0.0) {
-            (Some((rho, _, _)), true) => Some((rho.clone(), r.gamma)),
+        let anchor = progress.finished.last().map(|f| &f.rho);
+        r.pb.transition = match (anchor, r.gamma > 0.0) {
+            (Some(rho), true) => Some((rho.clone(), r.gamma)),
             _ => None,
         };
-        let mut history = Vec::new();
-        let stop = driver::optimise(r.pb, r.settings, &mut state, &mut |log, _| {
+        let before = progress.iterations_done();
+        let mut checkpoint_error = None;
+        let stop = driver::optimise(r.pb, r.settings, &mut state, &mut |log, st| {
             history.push(log.clone());
-            true
+            let total = before + log.iteration;
+            if !quiet {
+                eprintln!(
+                    "target {}/{n_targets}  it {:4}  J {:.6e}  g {:+.3e}  change {:.3e}  nd {:.3}  beta {:>4}  {:.2}s",
+                    k + 1,
+                    log.iteration,
+                    log.objective,
+                    log.constraint,
+                    log.change,
+                    log.non_discreteness,
+                    log.beta,
+                    log.seconds
+                );
+            }
+            let stop_now = stop_after.is_some_and(|s| total >= s);
+            let due = every > 0 && total % every == 0;
+            if stop_now || due {
+                if let Err(e) = checkpoint(st, &history, &progress) {
+                    checkpoint_error = Some(e);
+                    return false;
+                }
+            }
+            // a stop at the target's last iteration is a stop between targets (below)
+            !stop_now || log.iteration >= max_iterations
         })
         .map_err(failed)?;
+        if let Some(e) = checkpoint_error {
+            return Err(e);
+        }
+        let interrupted = stop == StopReason::Interrupted;
+        let total = before + state.iteration;
+        // the reported design: one more evaluation at the final ρ
         let ev =
             r.pb.evaluate(&state.rho, state.warm_start.as_ref())
                 .map_err(failed)?;
         let energies = r.pb.newton.assembler.element_energies().to_vec();
-        let (status, code) = status_of(&stop);
-        worst = worst.max(code);
+        let (status, _) = status_of(&stop);
         let folder = format!("target-{:02}", k + 1);
         let sub = r.dir.join(&folder);
         std::fs::create_dir_all(&sub).map_err(failed)?;
@@ -427,7 +569,7 @@ fn run_path(r: PathRun<'_>) -> Result<u8, CommandError> {
         let err =
             ((x[0] - target[0]).powi(2) + (x[1] - target[1]).powi(2) + (x[2] - target[2]).powi(2))
                 .sqrt();
-        let change = previous.as_ref().map(|(rho, _, _)| {
+        let change = anchor.map(|rho| {
             state
                 .rho
                 .iter()
@@ -436,8 +578,17 @@ fn run_path(r: PathRun<'_>) -> Result<u8, CommandError> {
                 .sum::<f64>()
                 / n as f64
         });
-        let extra = json!({"objective": ev.objective, "iterations": state.iteration, "beta": state.beta,
+        let stop_text = interrupted.then(|| {
+            format!(
+                "stopped after {total} iterations of the path (--stop-after), in target {} of {n_targets}; {resume_hint}",
+                k + 1
+            )
+        });
+        let mut extra = json!({"objective": ev.objective, "iterations": state.iteration, "beta": state.beta,
                            "status": status, "target": target, "error": err, "pattern_change": change});
+        if let Some(t) = &stop_text {
+            extra["stop"] = json!(t);
+        }
         output::write_outputs(
             r.d,
             r.built,
@@ -455,46 +606,89 @@ fn run_path(r: PathRun<'_>) -> Result<u8, CommandError> {
         eprintln!(
             "target {}/{}: {status} after {} iterations, reached within {:.3e} ({:.3}% of L)",
             k + 1,
-            r.targets.len(),
+            n_targets,
             state.iteration,
             err,
             100.0 * err / length
         );
-        rows.push(
-            json!({"folder": folder, "target": target, "position": [x[0], x[1], x[2]], "error": err,
-                         "error_percent_of_length": 100.0 * err / length, "status": status,
-                         "iterations": state.iteration, "pattern_change": change}),
-        );
-        wanted.push([target[0], target[2]]);
-        reached.push([x[0], x[2]]);
-        frames.push(render::ShapeFrame {
-            title: format!("{}: target {} of {}", r.d.name, k + 1, r.targets.len()),
-            deformed: ev
+        let mut row = json!({"folder": folder, "target": target, "position": [x[0], x[1], x[2]], "error": err,
+                             "error_percent_of_length": 100.0 * err / length, "status": status,
+                             "iterations": state.iteration, "pattern_change": change});
+        if interrupted {
+            row["stopped"] = json!(true);
+        }
+        let done = FinishedTarget {
+            row,
+            rho: state.rho.clone(),
+            illumination: ev.illumination.clone(),
+            positions: ev
                 .equilibrium
                 .state
                 .positions
                 .iter()
                 .map(|p| [p[0], p[1], p[2]])
                 .collect(),
-            level: ev.illumination.clone(),
-        });
-        previous = Some((
-            state.rho.clone(),
-            ev.equilibrium.state.clone(),
-            ev.illumination.clone(),
-        ));
+        };
+        if interrupted {
+            // the checkpoint is written; report the path so far, the current target too
+            let mut shown = progress.finished.clone();
+            shown.push(done);
+            return write_path_outputs(&r, &shown, stop_text);
+        }
+        progress.finished.push(done);
+        progress.target += 1;
+        let stop_here = stop_after.is_some_and(|s| total >= s) && progress.target < n_targets;
+        if every > 0 || stop_after.is_some() {
+            let next = start_of_target(
+                progress
+                    .finished
+                    .last()
+                    .map(|f| (f, ev.equilibrium.state.clone())),
+                n,
+                r.pb.fraction_max,
+            );
+            checkpoint(&next, &[], &progress)?;
+        }
+        if stop_here {
+            let text = format!(
+                "stopped after {total} iterations of the path (--stop-after), before target {} of {n_targets}; {resume_hint}",
+                progress.target + 1
+            );
+            return write_path_outputs(&r, &progress.finished, Some(text));
+        }
+        previous_state = Some(ev.equilibrium.state);
     }
+    write_path_outputs(&r, &progress.finished, None)
+}
+
+/// The top-level outputs of a path run from its finished targets: result.json (SPEC §4
+/// `targets`), path.png and path.gif. `stop`: why a stopped run ended early.
+fn write_path_outputs(
+    r: &PathRun<'_>,
+    finished: &[FinishedTarget],
+    stop: Option<String>,
+) -> Result<u8, CommandError> {
     let mesh = &r.pb.model.mesh;
-    let result = json!({
+    let n_targets = r.targets.len();
+    let failed_any = finished.iter().any(|f| f.row["status"] == "solve_failed");
+    let status = match (failed_any, &stop) {
+        (true, _) => "solve_failed",
+        (false, Some(_)) => "max_iterations",
+        (false, None) => "converged",
+    };
+    let mut result = json!({
         "design": r.d.name,
         "command": "optimise",
-        "status": if worst == 0 { "converged" } else { "solve_failed" },
+        "status": status,
         "objective_kind": "path",
         "transition_penalty": r.gamma,
         "mesh": {"nodes": mesh.n_nodes(), "elements": mesh.n_cells(), "triangles": mesh.triangles.len(), "dofs": 6 * mesh.n_nodes()},
-        "targets": rows,
+        "targets": finished.iter().map(|f| f.row.clone()).collect::<Vec<_>>(),
         "timing": {"total_s": r.t0.elapsed().as_secs_f64()},
     });
+    if let Some(s) = &stop {
+        result["stop"] = json!(s);
+    }
     atomic::write_atomic(
         &r.dir.join("result.json"),
         serde_json::to_string_pretty(&result)
@@ -502,6 +696,23 @@ fn run_path(r: PathRun<'_>) -> Result<u8, CommandError> {
             .as_bytes(),
     )
     .map_err(failed)?;
+    let wanted: Vec<[f64; 2]> = r.targets[..finished.len()]
+        .iter()
+        .map(|t| [t[0], t[2]])
+        .collect();
+    let reached: Vec<[f64; 2]> = finished
+        .iter()
+        .map(|f| [f.positions[r.node][0], f.positions[r.node][2]])
+        .collect();
+    let frames: Vec<render::ShapeFrame> = finished
+        .iter()
+        .enumerate()
+        .map(|(k, f)| render::ShapeFrame {
+            title: format!("{}: target {} of {}", r.d.name, k + 1, n_targets),
+            deformed: f.positions.clone(),
+            level: f.illumination.clone(),
+        })
+        .collect();
     render::path_png(&r.dir.join("path.png"), &wanted, &reached, (1000, 800)).map_err(failed)?;
     render::deformed_gif(
         &r.dir.join("path.gif"),
@@ -513,8 +724,11 @@ fn run_path(r: PathRun<'_>) -> Result<u8, CommandError> {
         800,
     )
     .map_err(failed)?;
-    eprintln!("results in {}", r.dir.display());
-    Ok(worst)
+    match &stop {
+        Some(s) => eprintln!("{s}; results so far in {}", r.dir.display()),
+        None => eprintln!("results in {}", r.dir.display()),
+    }
+    Ok(if failed_any { 1 } else { 0 })
 }
 
 /// SPEC §4 `status` and the exit status of a stopped optimisation.
