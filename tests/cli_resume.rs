@@ -89,3 +89,42 @@ fn resumed_run_ends_with_the_same_design() {
     };
     assert_eq!(hist(read(&a, "history.csv")), hist(read(&b, "history.csv")));
 }
+
+/// A checkpoint in the format written before path runs could be resumed (no `checksum`, no
+/// `path`) is still read, and the resumed run still ends with the uninterrupted run's design.
+#[test]
+fn checkpoint_without_checksum_is_still_read() {
+    let dir = std::env::temp_dir().join(format!("lce-resume-old-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("d.json");
+    std::fs::write(
+        &f,
+        DESIGN.replace("\"max_iterations\": 45", "\"max_iterations\": 20"),
+    )
+    .unwrap();
+    let (a, b) = (dir.join("a"), dir.join("b"));
+    run(&[
+        "optimise",
+        f.to_str().unwrap(),
+        "--out",
+        a.to_str().unwrap(),
+    ]);
+    run(&[
+        "optimise",
+        f.to_str().unwrap(),
+        "--out",
+        b.to_str().unwrap(),
+        "--stop-after",
+        "9",
+    ]);
+    let ck = b.join("checkpoint.json");
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&ck).unwrap()).unwrap();
+    assert!(v.get("path").is_none());
+    assert!(v.as_object_mut().unwrap().remove("checksum").is_some());
+    std::fs::write(&ck, v.to_string()).unwrap();
+    run(&["optimise", "--resume", b.to_str().unwrap()]);
+    let read = |d: &std::path::Path| std::fs::read_to_string(d.join("pattern.csv")).unwrap();
+    assert_eq!(read(&a), read(&b));
+    let _ = std::fs::remove_dir_all(&dir);
+}
