@@ -117,6 +117,7 @@ pub fn run(args: OptimiseArgs) -> Result<u8, CommandError> {
         max_iterations: opt.max_iterations,
         tolerance: opt.tolerance,
         move_limit: opt.move_limit,
+        asy_init: 0.5,
         continuation: continuation(beta_max, opt.max_iterations),
     };
     let n = pb.model.n_cells();
@@ -518,7 +519,7 @@ fn run_path(r: PathRun<'_>) -> Result<u8, CommandError> {
 }
 
 /// SPEC §4 `status` and the exit status of a stopped optimisation.
-fn status_of(stop: &StopReason) -> (&'static str, u8) {
+pub(crate) fn status_of(stop: &StopReason) -> (&'static str, u8) {
     match stop {
         StopReason::Converged { .. } => ("converged", 0),
         StopReason::MaxIterations | StopReason::Interrupted => ("max_iterations", 0),

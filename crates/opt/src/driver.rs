@@ -31,6 +31,11 @@ pub struct DriverSettings {
     /// final β.
     pub tolerance: f64,
     pub move_limit: f64,
+    /// MMA's initial asymptote distance, a fraction of the variable range (Svanberg's 0.5).
+    /// It bounds the first two steps (x ± 0.9 · asy_init, inside the move limit); a warm start
+    /// from a near-optimal design takes a smaller one, and the asymptotes then widen by 1.2
+    /// per iteration while the steps keep their direction.
+    pub asy_init: f64,
     pub continuation: Continuation,
 }
 
@@ -148,6 +153,7 @@ pub fn optimise(
     let (xmin, xmax) = (vec![0.0; n], vec![1.0; n]);
     let mut mma = MmaSettings::new(1);
     mma.move_limit = settings.move_limit;
+    mma.asy_init = settings.asy_init;
     let oc = OcSettings {
         move_limit: settings.move_limit,
         ..Default::default()
