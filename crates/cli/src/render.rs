@@ -1297,6 +1297,177 @@ pub fn curve_png(
     })
 }
 
+/// One target of an inverse lookup, for [`lookup_png`]: x–z positions and errors in % of L.
+#[derive(Debug, Clone, Copy)]
+pub struct LookupPoint {
+    pub ratio: f64,
+    pub wanted: [f64; 2],
+    pub reached: [f64; 2],
+    pub error_percent: f64,
+    /// Reached position and error after `--refine`.
+    pub refined: Option<([f64; 2], f64)>,
+}
+
+/// Inverse lookup (like thesis Fig. 2.11): on the left the wanted (x) and reached (o)
+/// positions in the x–z plane, with the refined ones (triangles) when refined; on the right
+/// the error in % of L against the target ratio, looked up and refined.
+pub fn lookup_png(
+    path: &Path,
+    points: &[LookupPoint],
+    size: (u32, u32),
+) -> Result<(), RenderError> {
+    if points.is_empty() {
+        return Err(input_err(path, "no lookup points"));
+    }
+    let finite = points.iter().all(|p| {
+        let mut v = vec![p.ratio, p.error_percent];
+        v.extend(p.wanted.iter().chain(&p.reached));
+        if let Some((x, e)) = p.refined {
+            v.extend(x);
+            v.push(e);
+        }
+        v.iter().all(|a| a.is_finite())
+    });
+    if !finite {
+        return Err(input_err(path, "a lookup point is not finite"));
+    }
+    let refined: Vec<([f64; 2], f64, f64)> = points
+        .iter()
+        .filter_map(|p| p.refined.map(|(x, e)| (x, e, p.ratio)))
+        .collect();
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for q in points
+        .iter()
+        .flat_map(|p| [p.wanted, p.reached])
+        .chain(refined.iter().map(|r| r.0))
+    {
+        for k in 0..2 {
+            lo[k] = lo[k].min(q[k]);
+            hi[k] = hi[k].max(q[k]);
+        }
+    }
+    let pad = 0.1 * (hi[0] - lo[0]).max(hi[1] - lo[1]).max(1e-9);
+    let (r0, r1) = points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(p.ratio), b.max(p.ratio))
+        });
+    let pad_r = 0.1 * (r1 - r0).max(0.5);
+    let e_max = points
+        .iter()
+        .map(|p| p.error_percent)
+        .chain(refined.iter().map(|r| r.1))
+        .fold(0.0f64, f64::max)
+        .max(1e-6);
+    let blue = RGBColor(40, 80, 200);
+    let red = RGBColor(200, 40, 40);
+    let green = RGBColor(20, 150, 60);
+    write_png(path, |tmp| {
+        let root = BitMapBackend::new(tmp, size).into_drawing_area();
+        root.fill(&WHITE)?;
+        let (left, right) = root.split_horizontally(size.0 * 11 / 20);
+        let mut chart = ChartBuilder::on(&left)
+            .caption("wanted (x), looked up (o), refined (triangle)", (FONT, 22))
+            .margin(20)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d((lo[0] - pad)..(hi[0] + pad), (lo[1] - pad)..(hi[1] + pad))
+            .map_err(|e| Fail(e.to_string()))?;
+        chart
+            .configure_mesh()
+            .x_desc("x")
+            .y_desc("z")
+            .axis_desc_style((FONT, 18))
+            .draw()
+            .map_err(|e| Fail(e.to_string()))?;
+        chart
+            .draw_series(
+                points
+                    .iter()
+                    .map(|p| Cross::new((p.wanted[0], p.wanted[1]), 9, blue.stroke_width(2))),
+            )
+            .map_err(|e| Fail(e.to_string()))?;
+        chart
+            .draw_series(
+                points
+                    .iter()
+                    .map(|p| Circle::new((p.reached[0], p.reached[1]), 6, red.stroke_width(2))),
+            )
+            .map_err(|e| Fail(e.to_string()))?;
+        chart
+            .draw_series(
+                refined
+                    .iter()
+                    .map(|r| TriangleMarker::new((r.0[0], r.0[1]), 6, green.filled())),
+            )
+            .map_err(|e| Fail(e.to_string()))?;
+        chart
+            .draw_series(points.iter().map(|p| {
+                Text::new(
+                    format!("  {}", p.ratio),
+                    (p.wanted[0], p.wanted[1]),
+                    (FONT, 16).into_font(),
+                )
+            }))
+            .map_err(|e| Fail(e.to_string()))?;
+        let mut chart = ChartBuilder::on(&right)
+            .caption("error, % of L", (FONT, 22))
+            .margin(20)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d((r0 - pad_r)..(r1 + pad_r), 0.0..(1.2 * e_max))
+            .map_err(|e| Fail(e.to_string()))?;
+        chart
+            .configure_mesh()
+            .x_desc("target ratio r")
+            .y_desc("|reached - wanted| / L, %")
+            .axis_desc_style((FONT, 18))
+            .draw()
+            .map_err(|e| Fail(e.to_string()))?;
+        chart
+            .draw_series(LineSeries::new(
+                points.iter().map(|p| (p.ratio, p.error_percent)),
+                red.stroke_width(1),
+            ))
+            .map_err(|e| Fail(e.to_string()))?;
+        chart
+            .draw_series(
+                points
+                    .iter()
+                    .map(|p| Circle::new((p.ratio, p.error_percent), 6, red.stroke_width(2))),
+            )
+            .map_err(|e| Fail(e.to_string()))?
+            .label("looked up")
+            .legend(move |(x, y)| Circle::new((x + 10, y), 5, red.stroke_width(2)));
+        if !refined.is_empty() {
+            chart
+                .draw_series(LineSeries::new(
+                    refined.iter().map(|r| (r.2, r.1)),
+                    green.stroke_width(1),
+                ))
+                .map_err(|e| Fail(e.to_string()))?;
+            chart
+                .draw_series(
+                    refined
+                        .iter()
+                        .map(|r| TriangleMarker::new((r.2, r.1), 7, green.filled())),
+                )
+                .map_err(|e| Fail(e.to_string()))?
+                .label("refined")
+                .legend(move |(x, y)| TriangleMarker::new((x + 10, y), 6, green.filled()));
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| Fail(e.to_string()))?;
+        root.present()?;
+        Ok(())
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1502,6 +1673,33 @@ mod tests {
         assert_eq!(png_size(&path), (900, 240));
         assert!(history_png(&path, &[("objective", &obj), ("change", &chg[..3])]).is_err());
         assert!(history_png(&path, &[]).is_err());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn lookup_png_sizes() {
+        let dir = temp_dir("lookup");
+        let path = dir.join("lookup.png");
+        let mut pts: Vec<LookupPoint> = [0.65, 0.75, 0.85]
+            .iter()
+            .map(|&r| LookupPoint {
+                ratio: r,
+                wanted: [90.0 - 65.0 * r, 74.0 * r - 27.0],
+                reached: [90.2 - 65.0 * r, 74.0 * r - 27.1],
+                error_percent: 0.4,
+                refined: Some(([90.05 - 65.0 * r, 74.0 * r - 27.02], 0.1)),
+            })
+            .collect();
+        lookup_png(&path, &pts, (1400, 700)).unwrap();
+        assert_eq!(png_size(&path), (1400, 700));
+        for p in &mut pts {
+            p.refined = None;
+        }
+        lookup_png(&path, &pts[..1], (900, 500)).unwrap();
+        assert_eq!(png_size(&path), (900, 500));
+        pts[0].error_percent = f64::NAN;
+        assert!(lookup_png(&path, &pts, (900, 500)).is_err());
+        assert!(lookup_png(&path, &[], (900, 500)).is_err());
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
