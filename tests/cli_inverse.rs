@@ -1,6 +1,7 @@
-//! `lce-design inverse fit` (issue 5, first piece): one optimisation per ratio, the fitted
-//! coefficients equal a direct least-squares computation on the stored points, R² is
-//! reported; bad sweep files exit 2.
+//! `lce-design inverse fit` and `lookup` on a small strip (issue 5): one optimisation per
+//! ratio, the fitted coefficients equal a direct least-squares computation on the stored
+//! points, R² is reported; bad sweep files and unreachable targets exit 2 before anything is
+//! optimised or solved; `--refine` writes its columns and folders.
 
 use std::path::Path;
 use std::process::Command;
@@ -139,6 +140,12 @@ fn bad_sweeps_exit_2() {
             r#"{"base": "tipbase.json", "ratios": [0.6, 0.7, 0.8], "origin": [0, 0, 0], "span": [1, 0, 0]}"#,
             "position",
         ),
+        // target (12, 2, 42) at r = 3: farther from the clamped edge than the strip can reach
+        (
+            "far",
+            r#"{"base": "base.json", "ratios": [0.6, 0.8, 3.0], "origin": [30.0, 2.0, 0.0], "span": [-6.0, 0.0, 14.0]}"#,
+            "ratio 3: the target (12.000, 2.000, 42.000) cannot be reached",
+        ),
     ] {
         let f = write(&dir, &format!("{tag}.json"), text);
         let (code, msg) = run(&[
@@ -153,7 +160,85 @@ fn bad_sweeps_exit_2() {
             msg.contains(&format!("{tag}.json")) && msg.contains(needle),
             "{tag}: {msg}"
         );
+        // rejected before any optimisation: nothing written
+        assert!(!dir.join(tag).exists(), "{tag}: output written");
+        if tag == "far" {
+            assert!(msg.contains("field 'ratios'"), "{msg}");
+            // The binding fixed point is the clamped node (0, 2, 0), 30 along the shell from
+            // the tip node (30, 2, 0): |(30 − 6r, 0, 14r)| ≤ 30 · 1.1 between the roots of
+            // 232 r² − 360 r + (900 − 33²) = 0.
+            let (a, b, c) = (232.0f64, -360.0f64, 900.0 - 33.0f64 * 33.0);
+            let s = (b * b - 4.0 * a * c).sqrt();
+            let range = format!("[{:.4}, {:.4}]", (-b - s) / (2.0 * a), (-b + s) / (2.0 * a));
+            assert!(msg.contains(&range), "{range}: {msg}");
+            assert!(msg.contains("is 43.681 from"), "distance: {msg}");
+        }
     }
+}
+
+/// A curve file by hand (no fit needed: the targets are rejected before any pattern is read).
+fn hand_curve(dir: &Path, coefficients: &str) -> String {
+    let base = dir.join("base.json");
+    write(
+        dir,
+        "curve.json",
+        &format!(
+            r#"{{"design": "swsmall", "base": {:?}, "coefficients": {coefficients}, "r_squared": 1.0,
+                "origin": [30.0, 2.0, 0.0], "span": [-6.0, 0.0, 14.0],
+                "points": [{{"ratio": 0.6, "center": 26.0, "folder": "none"}}, {{"ratio": 0.8, "center": 18.0, "folder": "none"}},
+                           {{"ratio": 1.0, "center": 10.0, "folder": "none"}}]}}"#,
+            base.to_str().unwrap()
+        ),
+    )
+}
+
+#[test]
+fn unreachable_lookup_targets_exit_2() {
+    let dir = std::env::temp_dir().join(format!("lce-inv-unreach-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    write(&dir, "base.json", BASE);
+    // c(r) = 50 − 40 r: on the shell (0 ≤ c ≤ 30) for r in [0.5, 1.25]
+    let curve = hand_curve(&dir, "[-40.0, 50.0]");
+    let out = dir.join("out");
+    let lookup = |t: &str| {
+        run(&[
+            "inverse",
+            "lookup",
+            &curve,
+            "--targets",
+            t,
+            "--out",
+            out.to_str().unwrap(),
+        ])
+    };
+    // out of reach of any pattern (checked before the curve's centre)
+    let (code, msg) = lookup("0.7,3.0");
+    assert_eq!(code, 2, "{msg}");
+    assert!(
+        msg.contains("curve.json")
+            && msg.contains("'--target'")
+            && msg.contains("ratio 3: the target (12.000, 2.000, 42.000) cannot be reached"),
+        "{msg}"
+    );
+    // reachable, but the predicted centre c(1.3) = -2 is off the shell
+    let (code, msg) = lookup("1.3");
+    assert_eq!(code, 2, "{msg}");
+    assert!(
+        msg.contains("curve.json")
+            && msg.contains("ratio 1.3: the curve predicts the pattern centre x = -2.000")
+            && msg.contains("[0.5000, 1.2500]"),
+        "{msg}"
+    );
+    let (code, msg) = lookup("0.4");
+    assert_eq!(code, 2, "{msg}");
+    assert!(msg.contains("x = 34.000"), "{msg}");
+    // nothing was solved or written
+    assert!(!out.exists());
+    // a curve without usable coefficients
+    let curve = hand_curve(&dir, "[]");
+    let (code, msg) = run(&["inverse", "lookup", &curve, "--target", "0.7"]);
+    assert_eq!(code, 2, "{msg}");
+    assert!(msg.contains("'coefficients'"), "{msg}");
 }
 
 #[test]
@@ -183,6 +268,57 @@ fn lookup_warns_on_extrapolation_and_rejects_a_curve_of_another_design() {
     ]);
     assert_eq!(code, 0, "{msg}");
     assert!(!msg.contains("extrapolat"), "{msg}");
+    // without --refine: exactly the SPEC columns
+    let csv = std::fs::read_to_string(dir.join("in").join("lookup.csv")).unwrap();
+    assert_eq!(
+        csv.lines().next().unwrap(),
+        "ratio,wanted_x,wanted_y,wanted_z,reached_x,reached_y,reached_z,error,error_percent_of_length"
+    );
+    assert!(!dir
+        .join("in")
+        .join("lookup-0.7000")
+        .join("refined")
+        .exists());
+    // --refine: refined columns after the SPEC ones, a refined/ folder, lookup.json fields
+    let (code, msg) = run(&[
+        "inverse",
+        "lookup",
+        curve,
+        "--target",
+        "0.7",
+        "--refine",
+        "4",
+        "--out",
+        dir.join("ref").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{msg}");
+    assert!(msg.contains("refined by"), "{msg}");
+    let csv = std::fs::read_to_string(dir.join("ref").join("lookup.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert!(lines.next().unwrap().ends_with(
+        "error_percent_of_length,refined_x,refined_y,refined_z,refined_error,refined_error_percent_of_length,refine_iterations"
+    ));
+    let row: Vec<f64> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert_eq!(row.len(), 15);
+    assert!(row[14] >= 1.0 && row[14] <= 4.0, "{row:?}");
+    let refined = dir.join("ref").join("lookup-0.7000").join("refined");
+    let res: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(refined.join("result.json")).unwrap())
+            .unwrap();
+    assert_eq!(res["command"], "inverse lookup --refine");
+    assert!((res["error"].as_f64().unwrap() - row[12]).abs() < 1e-12);
+    let hist = std::fs::read_to_string(refined.join("history.csv")).unwrap();
+    assert_eq!(hist.lines().count() as f64, 1.0 + row[14]);
+    // every iteration runs at beta_max (8 in this base design)
+    assert!(hist
+        .lines()
+        .skip(1)
+        .all(|l| l.split(',').nth(5) == Some("8")));
     let (code, msg) = run(&[
         "inverse",
         "lookup",

@@ -1,6 +1,7 @@
-//! `lce-design inverse lookup` on the shipped sweep (issue 5, Must show b without
-//! refinement): at the intermediate ratios 0.65, 0.75, 0.85, 0.95 the looked-up pattern,
-//! verified by a forward analysis, reaches within 2% of L of the wanted position.
+//! `lce-design inverse lookup` on the shipped sweep (issue 5, Must show b): at the
+//! intermediate ratios 0.65, 0.75, 0.85, 0.95 the looked-up pattern, verified by a forward
+//! analysis, reaches within 2% of L of the wanted position, and after `--refine 20` within
+//! 0.5%. One fit and one lookup run serve both checks (the fit is most of the time).
 
 use std::process::Command;
 
@@ -12,6 +13,14 @@ fn run(args: &[&str]) -> String {
     let msg = String::from_utf8_lossy(&o.stderr).into_owned();
     assert!(o.status.success(), "{msg}");
     msg
+}
+
+fn dist(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f64>()
+        .sqrt()
 }
 
 #[test]
@@ -37,25 +46,93 @@ fn lookup_at_intermediate_ratios_reaches_the_targets() {
         fit.join("curve.json").to_str().unwrap(),
         "--targets",
         "0.65,0.75,0.85,0.95",
+        "--refine",
+        "20",
         "--out",
         look.to_str().unwrap(),
     ]);
     assert!(!msg.contains("extrapolat"), "{msg}");
     let csv = std::fs::read_to_string(look.join("lookup.csv")).unwrap();
     let mut lines = csv.lines();
+    // the SPEC columns, then the refined ones
     assert_eq!(
         lines.next().unwrap(),
-        "ratio,wanted_x,wanted_y,wanted_z,reached_x,reached_y,reached_z,error,error_percent_of_length"
+        "ratio,wanted_x,wanted_y,wanted_z,reached_x,reached_y,reached_z,error,error_percent_of_length,\
+         refined_x,refined_y,refined_z,refined_error,refined_error_percent_of_length,refine_iterations"
     );
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
         .collect();
     assert_eq!(rows.len(), 4);
-    for r in &rows {
-        let d = ((r[1] - r[4]).powi(2) + (r[2] - r[5]).powi(2) + (r[3] - r[6]).powi(2)).sqrt();
-        assert!((d - r[7]).abs() < 1e-9, "error column");
-        eprintln!("ratio {}: {:.3}% of L", r[0], r[8]);
+    for (r, want) in rows.iter().zip([0.65, 0.75, 0.85, 0.95]) {
+        assert_eq!(r.len(), 15);
+        assert_eq!(r[0], want);
+        assert!(
+            (dist(&r[1..4], &r[4..7]) - r[7]).abs() < 1e-9,
+            "error column"
+        );
+        assert!(
+            (dist(&r[1..4], &r[9..12]) - r[12]).abs() < 1e-9,
+            "refined error column"
+        );
+        assert!((r[13] - 100.0 * r[12] / 60.0).abs() < 1e-9);
+        eprintln!(
+            "ratio {}: looked up {:.3}% of L, refined {:.3}% of L",
+            r[0], r[8], r[13]
+        );
         assert!(r[8] < 2.0, "ratio {}: {}% of L", r[0], r[8]);
+        assert!(r[13] < 0.5, "ratio {} refined: {}% of L", r[0], r[13]);
+        assert!(r[14] >= 1.0 && r[14] <= 20.0, "refine iterations {}", r[14]);
     }
     assert!(look.join("lookup.md").exists() && look.join("lookup.png").exists());
+    let md = std::fs::read_to_string(look.join("lookup.md")).unwrap();
+    assert!(md.contains("refined % of L"), "{md}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(look.join("lookup.json")).unwrap()).unwrap();
+    let first = &json["targets"][0]["refined"];
+    assert_eq!(
+        first["error"].as_f64().unwrap(),
+        rows[0][12],
+        "lookup.json and lookup.csv"
+    );
+    // the refined outputs, and the refined pattern.csv re-simulates to the reported position
+    let refined = look.join("lookup-0.6500").join("refined");
+    for f in [
+        "result.json",
+        "pattern.csv",
+        "pattern.png",
+        "deformed.png",
+        "history.csv",
+        "history.png",
+        "shape.vtu",
+    ] {
+        assert!(refined.join(f).exists(), "{f}");
+    }
+    let res: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(refined.join("result.json")).unwrap())
+            .unwrap();
+    let frac = res["illuminated_fraction"].as_f64().unwrap();
+    assert!(frac <= 0.5 + 1e-9, "area limit: {frac}");
+    let sim = dir.join("sim");
+    run(&[
+        "simulate",
+        &format!("{root}/designs/pinch.json"),
+        "--pattern",
+        refined.join("pattern.csv").to_str().unwrap(),
+        "--out",
+        sim.to_str().unwrap(),
+    ]);
+    let simres: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(sim.join("result.json")).unwrap()).unwrap();
+    let tip: Vec<f64> = simres["probes"]["tip"]["position"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    assert!(
+        dist(&tip, &rows[0][9..12]) < 1e-5,
+        "re-simulated {tip:?} vs {:?}",
+        &rows[0][9..12]
+    );
 }

@@ -102,6 +102,11 @@ enum InverseCommand {
         /// Output folder (default out/<design name>-lookup/).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// After the forward check, run up to N optimisation iterations (MMA, the base
+        /// design's settings, beta at beta_max) started from each looked-up pattern; the
+        /// refined pattern and shape go to lookup-R/refined/.
+        #[arg(long, default_value_t = 0)]
+        refine: usize,
     },
 }
 
@@ -148,6 +153,7 @@ fn main() -> ExitCode {
                     target,
                     targets,
                     out,
+                    refine,
                 },
         } => {
             let list: Vec<f64> = target.map(|t| vec![t]).or(targets).unwrap_or_default();
@@ -157,7 +163,7 @@ fn main() -> ExitCode {
                     error: anyhow::anyhow!("inverse lookup needs --target R or --targets R1,R2,.."),
                 })
             } else {
-                inverse::lookup(&curve, &list, out).map_err(|e| Failure {
+                inverse::lookup(&curve, &list, out, refine).map_err(|e| Failure {
                     code: e.code,
                     error: e.error,
                 })
