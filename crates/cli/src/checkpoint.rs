@@ -18,7 +18,7 @@ use std::path::Path;
 
 use anyhow::{anyhow, Context};
 use lce_fem::model::ShellState;
-use lce_opt::driver::{DriverState, IterationLog};
+use lce_opt::driver::{BestDesign, DriverState, IterationLog};
 use lce_opt::mma::{MmaMultipliers, MmaState};
 use nalgebra::{Matrix3, Vector3};
 use serde_json::{json, Value};
@@ -210,6 +210,8 @@ pub fn write(
             "objective_scale": state.objective_scale,
             "warm_start": state.warm_start.as_ref().map(state_json),
             "prev_illumination": state.prev_illumination.as_deref().map(vec),
+            "best": state.best.as_ref().map(|b| json!({"iteration": b.iteration, "rho": vec(&b.rho),
+                                                        "objective": num(b.objective), "violation": num(b.violation)})),
         },
         "mma": {
             "n": m.n, "m": m.m, "iteration": m.iteration, "x_old1": vec(&m.x_old1), "x_old2": vec(&m.x_old2),
@@ -315,6 +317,16 @@ fn parse(v: &Value) -> anyhow::Result<Checkpoint> {
         } else {
             Some(get_v(d, "prev_illumination")?)
         },
+        // absent in checkpoints written before the best design was kept
+        best: match d.get("best") {
+            None | Some(Value::Null) => None,
+            Some(b) => Some(BestDesign {
+                iteration: get_u(b, "iteration")?,
+                rho: get_v(b, "rho")?,
+                objective: get_f(b, "objective")?,
+                violation: get_f(b, "violation")?,
+            }),
+        },
     };
     let history = v["history"]
         .as_array()
@@ -374,6 +386,9 @@ impl Checkpoint {
         expect_len("'driver.rho'", s.rho.len(), cells)?;
         if let Some(ws) = &s.warm_start {
             expect_len("'driver.warm_start'", ws.positions.len(), nodes)?;
+        }
+        if let Some(b) = &s.best {
+            expect_len("'driver.best.rho'", b.rho.len(), cells)?;
         }
         if let Some(il) = &s.prev_illumination {
             expect_len("'driver.prev_illumination'", il.len(), cells)?;

@@ -996,46 +996,18 @@ impl Refiner {
             state.prev_illumination = Some(start.to_vec());
             driver::restore_factorisation(&mut self.pb, &state).map_err(|e| failed(&e))?;
         }
-        // MMA is not monotone here: near the target its steps do not shrink with the gradient
-        // (each edge cell's separable model is minimised at its bound), so it overshoots and
-        // the asymptotes narrow again. The refined design is the best one evaluated: the lowest
-        // objective within the area limit (or, if none is within it, the smallest excess).
-        let better = |a: (f64, f64), b: (f64, f64)| {
-            let (fa, fb) = (a.1 <= 0.0, b.1 <= 0.0);
-            match (fa, fb) {
-                (true, true) => a.0 < b.0,
-                (true, false) => true,
-                (false, true) => false,
-                (false, false) => a.1 < b.1,
-            }
-        };
+        // MMA is not monotone here: near the target it overshoots and the asymptotes narrow
+        // again, so the refined design is the best one evaluated (`DriverState::best`: the
+        // lowest objective within the constraints), unless the last update improved on it
         let mut history = Vec::new();
-        let mut evaluated = state.rho.clone();
-        let mut best: Option<((f64, f64), Vec<f64>, usize)> = None;
-        let stop = driver::optimise(&mut self.pb, &self.settings, &mut state, &mut |log, st| {
+        let stop = driver::optimise(&mut self.pb, &self.settings, &mut state, &mut |log, _| {
             history.push(log.clone());
-            let key = (log.objective, log.constraint);
-            if log.objective.is_finite() && best.as_ref().is_none_or(|b| better(key, b.0)) {
-                best = Some((key, evaluated.clone(), log.iteration));
-            }
-            evaluated.clone_from(&st.rho);
             true
         })
         .map_err(|e| failed(&e))?;
-        // the design after the last update, then the best one
-        let mut ev = self
-            .pb
-            .evaluate(&state.rho, state.warm_start.as_ref())
-            .map_err(|e| failed(&e))?;
-        let mut best_iteration = state.iteration + 1;
-        if let Some((key, rho, it)) = best {
-            let last = (ev.objective, ev.constraint);
-            if !ev.objective.is_finite() || better(key, last) {
-                let ws = ev.equilibrium.state.clone();
-                ev = self.pb.evaluate(&rho, Some(&ws)).map_err(|e| failed(&e))?;
-                best_iteration = it;
-            }
-        }
+        let (ev, _, best) =
+            optimise::reported_design(&mut self.pb, &state).map_err(|e| failed(&e.error))?;
+        let best_iteration = best.unwrap_or(state.iteration + 1);
         let energies = self.pb.newton.assembler.element_energies().to_vec();
         let (status, code) = optimise::status_of(&stop);
         let stop_text = match &stop {

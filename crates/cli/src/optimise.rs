@@ -241,10 +241,7 @@ pub fn run(args: OptimiseArgs) -> Result<u8, CommandError> {
     if let Some(e) = checkpoint_error {
         return Err(failed(format!("cannot write the checkpoint: {e:#}")));
     }
-    // the reported design: one more evaluation at the final ρ
-    let final_ev = pb
-        .evaluate(&state.rho, state.warm_start.as_ref())
-        .map_err(failed)?;
+    let (final_ev, _, best_iteration) = reported_design(&mut pb, &state)?;
     let energies = pb.newton.assembler.element_energies().to_vec();
     let (status, code) = status_of(&stop);
     let sum = |f: fn(&IterationLog) -> f64| history.iter().map(f).sum::<f64>();
@@ -258,6 +255,7 @@ pub fn run(args: OptimiseArgs) -> Result<u8, CommandError> {
         "objective": final_ev.objective,
         "objective_reported": pb.objective.reported(final_ev.objective),
         "iterations": state.iteration,
+        "best_iteration": best_iteration,
         "beta": state.beta,
         "status": status,
         "stop": match &stop {
@@ -377,6 +375,28 @@ pub fn write_history(history: &[IterationLog], dir: &Path) -> anyhow::Result<()>
         ],
     )?;
     Ok(())
+}
+
+/// The design a run reports: the one after the last update, unless the loop evaluated a
+/// better one at the final β (`DriverState::best`; MMA is not monotone near a reached
+/// target). Returns its evaluation, its design variables and, if it is the kept best design,
+/// the iteration that evaluated it.
+pub(crate) fn reported_design(
+    pb: &mut lce_opt::problem::IlluminationProblem,
+    state: &DriverState,
+) -> Result<(lce_opt::problem::DesignEvaluation, Vec<f64>, Option<usize>), CommandError> {
+    let ev = pb
+        .evaluate(&state.rho, state.warm_start.as_ref())
+        .map_err(failed)?;
+    if let Some(best) = &state.best {
+        let solved = ev.equilibrium.status == lce_fem::solver::SolveStatus::Converged;
+        if !solved || best.better_than(ev.objective, driver::violation(pb, &ev)) {
+            let from = ev.equilibrium.state.clone();
+            let ev = pb.evaluate(&best.rho, Some(&from)).map_err(failed)?;
+            return Ok((ev, best.rho.clone(), Some(best.iteration)));
+        }
+    }
+    Ok((ev, state.rho.clone(), None))
 }
 
 /// `optimise DESIGN.json --resume DIR`: the checkpoint must belong to that design (same JSON
@@ -557,10 +577,7 @@ fn run_path(mut r: PathRun<'_>) -> Result<u8, CommandError> {
         }
         let interrupted = stop == StopReason::Interrupted;
         let total = before + state.iteration;
-        // the reported design: one more evaluation at the final ρ
-        let ev =
-            r.pb.evaluate(&state.rho, state.warm_start.as_ref())
-                .map_err(failed)?;
+        let (ev, rho, best_iteration) = reported_design(r.pb, &state)?;
         let energies = r.pb.newton.assembler.element_energies().to_vec();
         let (status, _) = status_of(&stop);
         let folder = format!("target-{:02}", k + 1);
@@ -570,22 +587,15 @@ fn run_path(mut r: PathRun<'_>) -> Result<u8, CommandError> {
         let err =
             ((x[0] - target[0]).powi(2) + (x[1] - target[1]).powi(2) + (x[2] - target[2]).powi(2))
                 .sqrt();
-        let change = anchor.map(|rho| {
-            state
-                .rho
-                .iter()
-                .zip(rho)
-                .map(|(a, b)| (a - b).abs())
-                .sum::<f64>()
-                / n as f64
-        });
+        let change =
+            anchor.map(|a| rho.iter().zip(a).map(|(a, b)| (a - b).abs()).sum::<f64>() / n as f64);
         let stop_text = interrupted.then(|| {
             format!(
                 "stopped after {total} iterations of the path (--stop-after), in target {} of {n_targets}; {resume_hint}",
                 k + 1
             )
         });
-        let mut extra = json!({"objective": ev.objective, "iterations": state.iteration, "beta": state.beta,
+        let mut extra = json!({"objective": ev.objective, "iterations": state.iteration, "best_iteration": best_iteration, "beta": state.beta,
                            "status": status, "target": target, "error": err, "pattern_change": change});
         if let Some(t) = &stop_text {
             extra["stop"] = json!(t);
@@ -620,7 +630,7 @@ fn run_path(mut r: PathRun<'_>) -> Result<u8, CommandError> {
         }
         let done = FinishedTarget {
             row,
-            rho: state.rho.clone(),
+            rho,
             illumination: ev.illumination.clone(),
             positions: ev
                 .equilibrium

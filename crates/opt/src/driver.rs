@@ -90,6 +90,41 @@ pub struct DriverState {
     /// Illumination of the design whose equilibrium is `warm_start` (its tangent is the
     /// factorisation the next warm start begins with).
     pub prev_illumination: Option<Vec<f64>>,
+    /// The best design evaluated at the final β (None before the final β is reached).
+    pub best: Option<BestDesign>,
+}
+
+/// A design evaluated by the loop, kept because MMA is not monotone: near a reached target
+/// it overshoots and cycles, so the design after the last update need not be the best one.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BestDesign {
+    /// The iteration that evaluated it (1-based, as in the history).
+    pub iteration: usize,
+    pub rho: Vec<f64>,
+    pub objective: f64,
+    /// Largest constraint excess, max(0, g, ND − ND_max): 0 for a feasible design.
+    pub violation: f64,
+}
+
+impl BestDesign {
+    /// Order: any feasible design beats an infeasible one; feasible designs by the
+    /// objective, infeasible ones by the excess.
+    pub fn better_than(&self, objective: f64, violation: f64) -> bool {
+        match (self.violation <= 0.0, violation <= 0.0) {
+            (true, true) => self.objective < objective,
+            (true, false) => true,
+            (false, true) => false,
+            (false, false) => self.violation < violation,
+        }
+    }
+}
+
+/// The constraint excess of an evaluation, max(0, g, ND − ND_max).
+pub fn violation(problem: &IlluminationProblem, ev: &DesignEvaluation) -> f64 {
+    let nd = problem
+        .non_discreteness_max
+        .map_or(0.0, |b| ev.non_discreteness - b);
+    ev.constraint.max(nd).max(0.0)
 }
 
 impl DriverState {
@@ -105,6 +140,7 @@ impl DriverState {
             objective_scale: 0.0,
             warm_start: None,
             prev_illumination: None,
+            best: None,
         }
     }
 }
@@ -242,12 +278,24 @@ pub fn optimise(
             state.objective_scale = ev.objective.abs().max(1e-12) / 10.0;
         }
         let final_beta = settings.continuation.next_beta(state.beta).is_none();
+        let excess = violation(problem, &ev);
+        if final_beta
+            && ev.objective.is_finite()
+            && state
+                .best
+                .as_ref()
+                .is_none_or(|b| !b.better_than(ev.objective, excess))
+        {
+            state.best = Some(BestDesign {
+                iteration: state.iteration + 1,
+                rho: state.rho.clone(),
+                objective: ev.objective,
+                violation: excess,
+            });
+        }
         // a position target reached within tolerance × L by a feasible design at the final β
         // (not with a transition penalty, whose minimum is unknown): stop before updating
-        let feasible = ev.constraint <= 0.0
-            && problem
-                .non_discreteness_max
-                .is_none_or(|b| ev.non_discreteness <= b);
+        let feasible = excess <= 0.0;
         let reached = problem.transition.is_none()
             && problem
                 .objective
