@@ -1,6 +1,8 @@
 //! Path objective (issue 4, part of Must show c): one pattern per target, written to its own
 //! folder, and the transition penalty reduces the change between successive patterns.
-//! (Reaching every target within 1% of L is not achieved yet; the errors are printed.)
+//! The targets here are the tips of bands of exactly the allowed area, on the boundary of
+//! what the strip can reach, and the 30 × 2 mesh cannot tune them: errors of 1–3 % of L are
+//! printed, not asserted. The shipped six-target design is held to 1 % in cli_path_design.rs.
 
 use std::process::Command;
 
@@ -44,6 +46,23 @@ fn run(gamma: f64, tag: &str) -> serde_json::Value {
             assert!(
                 out.join(format!("target-{k:02}")).join(file).exists(),
                 "target {k}: {file}"
+            );
+        }
+    }
+    // a target that reports its kept best design reports that iteration's evaluation
+    for k in 1..=3 {
+        let sub = out.join(format!("target-{k:02}"));
+        let r: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(sub.join("result.json")).unwrap())
+                .unwrap();
+        if let Some(it) = r["best_iteration"].as_u64() {
+            let hist = std::fs::read_to_string(sub.join("history.csv")).unwrap();
+            let row = hist.lines().nth(it as usize).unwrap();
+            let j: f64 = row.split(',').nth(1).unwrap().parse().unwrap();
+            let reported = r["objective"].as_f64().unwrap();
+            assert!(
+                (j - reported).abs() <= 1e-6 * j.abs(),
+                "target {k}: best iteration {it} had J = {j}, reported {reported}"
             );
         }
     }

@@ -390,3 +390,27 @@ pub fn optimise(
     }
     Ok(StopReason::MaxIterations)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::BestDesign;
+
+    fn kept(objective: f64, violation: f64) -> BestDesign {
+        BestDesign {
+            iteration: 1,
+            rho: vec![],
+            objective,
+            violation,
+        }
+    }
+
+    #[test]
+    fn feasible_designs_rank_by_objective_and_beat_infeasible_ones() {
+        assert!(kept(1.0, 0.0).better_than(2.0, 0.0));
+        assert!(!kept(2.0, 0.0).better_than(1.0, 0.0));
+        assert!(kept(5.0, 0.0).better_than(1.0, 1e-3));
+        assert!(!kept(1.0, 1e-3).better_than(5.0, 0.0));
+        assert!(kept(1.0, 1e-3).better_than(0.5, 2e-3));
+        assert!(!kept(1.0, 1e-3).better_than(1.0, 1e-3));
+    }
+}
