@@ -3,7 +3,10 @@
 
 use std::time::{Duration, Instant};
 
-use crate::assembly::{Assembler, TangentForm};
+use rayon::prelude::*;
+
+use crate::assembly::{gather_nodes, Assembler, TangentForm};
+use crate::corotational::Vec18;
 use crate::error::FemError;
 use crate::linear::LinearSolver;
 use crate::model::{ShellModel, ShellState};
@@ -97,6 +100,24 @@ pub struct Newton {
     /// tangent instead of one carrying the not-yet-relaxed eigenstress of the new pattern.
     pub reuse_factorisation: bool,
     reuse_first: bool,
+    /// Element forces at the reference state under unit actuation, f_t(X, 1): the force
+    /// there is linear in the actuation scale, f_t(X, s) = s f_t(X, 1), so `reference_force`
+    /// needs no assembly once these are known.
+    unit_reference_forces: Vec<Vec18>,
+}
+
+/// f_t(X, 1) of every element: its internal force at the reference state under unit
+/// actuation scale.
+fn unit_reference_forces(model: &ShellModel) -> Vec<Vec18> {
+    let reference = ShellState::reference(&model.mesh);
+    model
+        .elements
+        .par_iter()
+        .map(|el| {
+            let (x, r) = gather_nodes(&reference, &el.nodes);
+            el.response(&x, &r, 1.0, false).force
+        })
+        .collect()
 }
 
 impl Newton {
@@ -131,19 +152,18 @@ impl Newton {
             noise_floor: 4.0 * f64::EPSILON * xmax.max(model.mesh.element_size) * kscale,
             reuse_factorisation: false,
             reuse_first: false,
+            unit_reference_forces: unit_reference_forces(model),
         }
     }
 
     /// Reference force at load factor 1: |f*| + |f_ext|, f* the eigen forces of the
-    /// illumination assembled at the reference state.
-    pub fn reference_force(&mut self, model: &ShellModel, illumination: &[f64]) -> f64 {
-        let reference = ShellState::reference(&model.mesh);
+    /// illumination at the reference state, Σ_t s_t f_t(X, 1) scattered into the equations.
+    pub fn reference_force(&self, model: &ShellModel, illumination: &[f64]) -> f64 {
         let scales = model.element_scales(illumination, 1.0);
-        let t = Instant::now();
-        let ev = self
-            .assembler
-            .evaluate(model, &reference, &scales, 0.0, false);
-        self.time_assembly += t.elapsed();
+        let mut f = vec![0.0; model.n_equations];
+        for (e, (unit, s)) in self.unit_reference_forces.iter().zip(&scales).enumerate() {
+            Assembler::scatter_element(model, e, &(unit * *s), &mut f);
+        }
         let ext: f64 = model
             .equation
             .iter()
@@ -152,7 +172,7 @@ impl Newton {
             .map(|(_, f)| f * f)
             .sum::<f64>()
             .sqrt();
-        norm(&ev.residual) + ext
+        norm(&f) + ext
     }
 
     /// Solve for equilibrium at full load with illumination levels per cell, from `start`

@@ -307,3 +307,31 @@ fn assembled_energy_and_force_are_objective() {
         );
     }
 }
+
+/// The reference force of the Newton tolerance, built from the element forces under unit
+/// actuation (linear in the actuation), equals the norm of the residual assembled at the
+/// reference state under the actual, non-uniform illumination.
+#[test]
+fn reference_force_without_assembly_matches_the_assembled_one() {
+    use lce_fem::solver::{Newton, NewtonSettings};
+    let model = model(6, 3);
+    let mut rng = rand::rngs::StdRng::seed_from_u64(7);
+    let illumination: Vec<f64> = (0..model.n_cells()).map(|_| rng.random::<f64>()).collect();
+    let newton = Newton::new(&model, NewtonSettings::default());
+    let mut asm = Assembler::new(&model);
+    let reference = ShellState::reference(&model.mesh);
+    let ev = asm.evaluate(
+        &model,
+        &reference,
+        &model.element_scales(&illumination, 1.0),
+        0.0,
+        false,
+    );
+    let assembled = ev.residual.iter().map(|r| r * r).sum::<f64>().sqrt();
+    let cached = newton.reference_force(&model, &illumination);
+    assert!(assembled > 0.0);
+    assert!(
+        (cached - assembled).abs() <= 1e-12 * assembled,
+        "{cached} vs {assembled}"
+    );
+}
