@@ -650,28 +650,33 @@ pub fn pattern_png(
     units: &str,
     scale: PatternScale,
 ) -> Result<(), RenderError> {
-    if polygons.len() != level.len() {
-        return Err(input_err(
-            path,
-            format!("{} levels for {} elements", level.len(), polygons.len()),
-        ));
-    }
+    pattern_png_dpi(
+        path,
+        polygons,
+        level,
+        bounds,
+        scale_bar_length,
+        units,
+        scale,
+        None,
+    )
+}
+
+/// As [`pattern_png`], and with `dpi` the print resolution recorded in the PNG (its pHYs
+/// chunk, in pixels per metre), so that viewers and printers reproduce the intended size.
+#[allow(clippy::too_many_arguments)]
+pub fn pattern_png_dpi(
+    path: &Path,
+    polygons: &[Vec<[f64; 2]>],
+    level: &[f64],
+    bounds: [f64; 4],
+    scale_bar_length: f64,
+    units: &str,
+    scale: PatternScale,
+    dpi: Option<f64>,
+) -> Result<(), RenderError> {
+    validate_pattern(path, polygons, level, bounds, dpi)?;
     let [x0, y0, x1, y1] = bounds;
-    if !(bounds.iter().all(|v| v.is_finite()) && x1 > x0 && y1 > y0) {
-        return Err(input_err(
-            path,
-            format!("bad bounds {bounds:?}: need x0 < x1 and y0 < y1"),
-        ));
-    }
-    if polygons
-        .iter()
-        .any(|p| p.len() < 3 || p.iter().flatten().any(|v| !v.is_finite()))
-    {
-        return Err(input_err(
-            path,
-            "an element polygon has fewer than 3 finite corners",
-        ));
-    }
     let (lx, ly) = (x1 - x0, y1 - y0);
     // Layout: margin, domain, gap, scale bar and its label, margin.
     let (ppu, w, h, unit) = match scale {
@@ -685,6 +690,12 @@ pub fn pattern_png(
             let ppu = ((w as f64 - 2.0 * m) / lx).min((h as f64 - 2.0 * m - bar) / ly);
             if ppu <= 0.0 {
                 return Err(input_err(path, format!("image size {w} x {h} too small")));
+            }
+            if w as f64 * h as f64 > MAX_PATTERN_PIXELS {
+                return Err(input_err(
+                    path,
+                    format!("the image would be {w} x {h} pixels: choose a lower resolution"),
+                ));
             }
             (ppu, w, h, unit)
         }
@@ -709,8 +720,7 @@ pub fn pattern_png(
         }
     };
     write_png(path, |tmp| {
-        draw_pattern(
-            tmp,
+        let rgb = draw_pattern(
             polygons,
             level,
             bounds,
@@ -719,18 +729,176 @@ pub fn pattern_png(
             (w, h),
             scale_bar_length,
             units,
-        )
+        )?;
+        encode_png(tmp, (w, h), png::ColorType::Rgb, &rgb, dpi)
     })
 }
 
-/// Text and line scale of pattern images.
-fn pattern_unit(w: f64, h: f64) -> f64 {
-    (w.max(h) / 1000.0).clamp(0.8, 4.0)
+/// The checks of every pattern picture: one level per polygon, a non-empty box, finite
+/// corners, a sensible resolution.
+fn validate_pattern(
+    path: &Path,
+    polygons: &[Vec<[f64; 2]>],
+    level: &[f64],
+    bounds: [f64; 4],
+    dpi: Option<f64>,
+) -> Result<(), RenderError> {
+    if polygons.len() != level.len() {
+        return Err(input_err(
+            path,
+            format!("{} levels for {} elements", level.len(), polygons.len()),
+        ));
+    }
+    let [x0, y0, x1, y1] = bounds;
+    if !(bounds.iter().all(|v| v.is_finite()) && x1 > x0 && y1 > y0) {
+        return Err(input_err(
+            path,
+            format!("bad bounds {bounds:?}: need x0 < x1 and y0 < y1"),
+        ));
+    }
+    if polygons
+        .iter()
+        .any(|p| p.len() < 3 || p.iter().flatten().any(|v| !v.is_finite()))
+    {
+        return Err(input_err(
+            path,
+            "an element polygon has fewer than 3 finite corners",
+        ));
+    }
+    if let Some(d) = dpi {
+        if !(d.is_finite() && d > 0.0) {
+            return Err(input_err(path, format!("bad resolution {d} dpi")));
+        }
+    }
+    Ok(())
 }
 
+/// The largest pattern image drawn (pixels): about 0.7 GB of working memory.
+pub const MAX_PATTERN_PIXELS: f64 = 1e8;
+
+/// Print width of a report-quality pattern image (mm): a page's text width.
+pub const REPORT_WIDTH_MM: f64 = 160.0;
+/// Largest print height of a report-quality pattern image (mm).
+pub const REPORT_MAX_HEIGHT_MM: f64 = 220.0;
+
+/// The pixel size of a report-quality pattern image at `dpi`: `REPORT_WIDTH_MM` wide when
+/// printed at that resolution, round(dpi × 160 / 25.4) pixels, and as high as the layout of
+/// [`pattern_png`] (margins, the domain at the full width, the scale bar) needs, at most
+/// `REPORT_MAX_HEIGHT_MM` (a tall domain is then fitted to the height).
+pub fn report_size(bounds: [f64; 4], dpi: f64) -> (u32, u32) {
+    let w = (dpi * REPORT_WIDTH_MM / 25.4).round().max(100.0);
+    let h_max = (dpi * REPORT_MAX_HEIGHT_MM / 25.4).round().max(80.0);
+    let (lx, ly) = (bounds[2] - bounds[0], bounds[3] - bounds[1]);
+    let aspect = if lx > 0.0 && ly.is_finite() {
+        ly / lx
+    } else {
+        1.0
+    };
+    let mut h = h_max;
+    for _ in 0..8 {
+        let unit = pattern_unit(w, h);
+        let (m, bar) = (20.0 * unit, 60.0 * unit);
+        h = (2.0 * m + bar + (w - 2.0 * m) * aspect)
+            .ceil()
+            .clamp(80.0, h_max);
+    }
+    (w as u32, h as u32)
+}
+
+/// A printable mask of the pattern at physical scale: `ppu` pixels per design length unit
+/// (dpi / 25.4 for millimetres), the image exactly the box `bounds` (round(length × ppu)
+/// pixels each way, no margin, no outline, no scale bar), each pixel the grey level of the
+/// element containing its centre (1 white = lit, 0 black = dark) and black outside the
+/// shell (no light there), 8-bit greyscale, with `dpi` in its pHYs chunk. Returns the pixel
+/// size.
+pub fn mask_png(
+    path: &Path,
+    polygons: &[Vec<[f64; 2]>],
+    level: &[f64],
+    bounds: [f64; 4],
+    ppu: f64,
+    dpi: f64,
+) -> Result<(u32, u32), RenderError> {
+    validate_pattern(path, polygons, level, bounds, Some(dpi))?;
+    if !(ppu.is_finite() && ppu > 0.0) {
+        return Err(input_err(path, format!("bad scale {ppu} pixels per unit")));
+    }
+    let [x0, y0, x1, y1] = bounds;
+    let w = ((x1 - x0) * ppu).round().max(1.0);
+    let h = ((y1 - y0) * ppu).round().max(1.0);
+    if w * h > MAX_PATTERN_PIXELS {
+        return Err(input_err(
+            path,
+            format!("the mask would be {w} x {h} pixels: choose a lower resolution"),
+        ));
+    }
+    let (w, h) = (w as u32, h as u32);
+    let pix_polys: Vec<Vec<(f64, f64)>> = polygons
+        .iter()
+        .map(|poly| {
+            poly.iter()
+                .map(|p| ((p[0] - x0) * ppu, (y1 - p[1]) * ppu))
+                .collect()
+        })
+        .collect();
+    let grey: Vec<u8> = rasterise(&pix_polys, level, w, h)
+        .into_iter()
+        .map(|v| v.unwrap_or(0))
+        .collect();
+    write_png(path, |tmp| {
+        encode_png(tmp, (w, h), png::ColorType::Grayscale, &grey, Some(dpi))
+    })?;
+    Ok((w, h))
+}
+
+/// Writes 8-bit pixels as a PNG; with `dpi`, a pHYs chunk of that resolution (pixels per
+/// metre, the unit PNG knows).
+fn encode_png(
+    tmp: &Path,
+    (w, h): (u32, u32),
+    colour: png::ColorType,
+    data: &[u8],
+    dpi: Option<f64>,
+) -> Result<(), Fail> {
+    let file = std::fs::File::create(tmp)?;
+    let mut out = std::io::BufWriter::new(file);
+    {
+        let mut enc = png::Encoder::new(&mut out, w, h);
+        enc.set_color(colour);
+        enc.set_depth(png::BitDepth::Eight);
+        if let Some(d) = dpi {
+            let ppm = pixels_per_metre(d);
+            enc.set_pixel_dims(Some(png::PixelDimensions {
+                xppu: ppm,
+                yppu: ppm,
+                unit: png::Unit::Meter,
+            }));
+        }
+        let mut writer = enc.write_header().map_err(|e| Fail(e.to_string()))?;
+        writer
+            .write_image_data(data)
+            .map_err(|e| Fail(e.to_string()))?;
+        writer.finish().map_err(|e| Fail(e.to_string()))?;
+    }
+    let file = out.into_inner().map_err(|e| Fail(e.to_string()))?;
+    file.sync_all()?;
+    Ok(())
+}
+
+/// A resolution in dots per inch as PNG's pixels per metre (254 dpi = 10 000 /m).
+pub fn pixels_per_metre(dpi: f64) -> u32 {
+    (dpi / 0.0254).round().clamp(1.0, u32::MAX as f64) as u32
+}
+
+/// Text and line scale of pattern images: proportional to the image size (a report image
+/// looks the same printed at any dpi), within [0.8, 16].
+fn pattern_unit(w: f64, h: f64) -> f64 {
+    (w.max(h) / 1000.0).clamp(0.8, 16.0)
+}
+
+/// Draws the pattern picture and returns its RGB pixels (row by row from the top).
 #[allow(clippy::too_many_arguments)]
 fn draw_pattern(
-    tmp: &Path,
     polygons: &[Vec<[f64; 2]>],
     level: &[f64],
     bounds: [f64; 4],
@@ -739,7 +907,7 @@ fn draw_pattern(
     (w, h): (u32, u32),
     scale_bar_length: f64,
     units: &str,
-) -> Result<(), Fail> {
+) -> Result<Vec<u8>, Fail> {
     let [x0, y0, x1, y1] = bounds;
     let m = (20.0 * unit).round();
     let bar_space = (60.0 * unit).round();
@@ -754,10 +922,8 @@ fn draw_pattern(
     // pixel (column, row) of a world point, and back (pixel centres)
     let to_px = |x: f64, y: f64| (ox + (x - x0) * ppu, oy + (y1 - y) * ppu);
 
-    let root = BitMapBackend::new(tmp, (w, h)).into_drawing_area();
-    root.fill(&WHITE)?;
-
-    // Rasterise: each pixel centre is coloured by the element containing it.
+    // White background; each pixel centre in an element takes the element's grey level.
+    let mut rgb = vec![255u8; 3 * (w as usize) * (h as usize)];
     let pix_polys: Vec<Vec<(f64, f64)>> = polygons
         .iter()
         .map(|poly| poly.iter().map(|p| to_px(p[0], p[1])).collect())
@@ -765,8 +931,7 @@ fn draw_pattern(
     let raster = rasterise(&pix_polys, level, w, h);
     for (i, v) in raster.iter().enumerate() {
         if let Some(g) = v {
-            let (c, r) = ((i % w as usize) as i32, (i / w as usize) as i32);
-            root.draw_pixel((c, r), &RGBColor(*g, *g, *g))?;
+            rgb[3 * i..3 * i + 3].fill(*g);
         }
     }
 
@@ -774,13 +939,15 @@ fn draw_pattern(
     // untouched, which matters for a printed mask).
     let thickness = (1.5 * unit).round().max(1.0) as usize;
     let outline = outline_pixels(&raster, w as usize, h as usize, thickness);
-    let grey = RGBColor(128, 128, 128);
     for (i, on) in outline.iter().enumerate() {
         if *on {
-            let (c, r) = ((i % w as usize) as i32, (i / w as usize) as i32);
-            root.draw_pixel((c, r), &grey)?;
+            rgb[3 * i..3 * i + 3].fill(128);
         }
     }
+    drop(raster);
+    drop(outline);
+
+    let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
 
     // Scale bar under the domain, left-aligned with it.
     let len = if scale_bar_length > 0.0 && scale_bar_length.is_finite() {
@@ -815,7 +982,8 @@ fn draw_pattern(
         font,
     ))?;
     root.present()?;
-    Ok(())
+    drop(root);
+    Ok(rgb)
 }
 
 /// Grey levels (0..=255) of the pixels whose centres lie in an element (None elsewhere);
@@ -1645,6 +1813,60 @@ mod tests {
             PatternScale::Size(800, 500)
         )
         .is_err());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn report_and_mask_sizes_and_resolution() {
+        let dir = temp_dir("print");
+        let (nodes, tris, _) = mesh();
+        let polys: Vec<Vec<[f64; 2]>> = tris
+            .iter()
+            .map(|t| t.iter().map(|&i| [nodes[i][0], nodes[i][1]]).collect())
+            .collect();
+        let level = vec![1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0];
+        let bounds = [0.0, 0.0, 2.0, 1.0];
+        // report: 160 mm at the dpi, the height from the layout, the dpi in pHYs
+        for dpi in [50.0, 300.0, 1200.0] {
+            let (w, h) = report_size(bounds, dpi);
+            assert_eq!(w, (dpi * 160.0 / 25.4).round() as u32);
+            assert!(h > w / 2 && h < w, "{w} x {h}");
+            let path = dir.join("report.png");
+            pattern_png_dpi(
+                &path,
+                &polys,
+                &level,
+                bounds,
+                0.0,
+                "mm",
+                PatternScale::Size(w, h),
+                Some(dpi),
+            )
+            .unwrap();
+            assert_eq!(png_size(&path), (w, h));
+            let b = std::fs::read(&path).unwrap();
+            let at = b
+                .windows(4)
+                .position(|c| c == b"pHYs")
+                .expect("a pHYs chunk");
+            let ppm = u32::from_be_bytes([b[at + 4], b[at + 5], b[at + 6], b[at + 7]]);
+            assert_eq!(ppm, pixels_per_metre(dpi));
+            assert_eq!(b[at + 12], 1, "unit: metre");
+        }
+        // a tall domain is fitted to the height limit
+        let (w, h) = report_size([0.0, 0.0, 1.0, 10.0], 100.0);
+        assert_eq!((w, h), (630, (100.0f64 * 220.0 / 25.4).round() as u32));
+        // mask: exactly the box at the scale, no margin; left half of the bottom row lit
+        let path = dir.join("mask.png");
+        assert_eq!(
+            mask_png(&path, &polys, &level, bounds, 100.0, 254.0).unwrap(),
+            (200, 100)
+        );
+        assert_eq!(png_size(&path), (200, 100));
+        assert_eq!(pixels_per_metre(254.0), 10000);
+        assert!(mask_png(&path, &polys, &level[..3], bounds, 100.0, 254.0).is_err());
+        assert!(mask_png(&path, &polys, &level, bounds, f64::NAN, 254.0).is_err());
+        assert!(mask_png(&path, &polys, &level, bounds, 1e6, 254.0).is_err());
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
