@@ -247,7 +247,11 @@ fn out_dir(d: &design::Design, out: Option<PathBuf>) -> Result<PathBuf, Failure>
 
 fn simulate(path: &Path, pattern: Option<&Path>, out: Option<PathBuf>) -> Result<u8, Failure> {
     let t0 = Instant::now();
-    let d = design::load_design(path)?;
+    let text = std::fs::read_to_string(path).map_err(|e| design::DesignError::Io {
+        file: path.to_path_buf(),
+        source: e,
+    })?;
+    let d = design::parse_design(&text, path)?;
     let built = build::build(&d).map_err(|e| Failure {
         code: 2,
         error: anyhow::anyhow!("{}: {e}", path.display()),
@@ -255,6 +259,7 @@ fn simulate(path: &Path, pattern: Option<&Path>, out: Option<PathBuf>) -> Result
     let model = &built.model;
     let level = build::illumination(&d, &model.mesh, pattern)?;
     let dir = out_dir(&d, out)?;
+    output::write_design_copy(&dir, &text).context("writing design.json")?;
     for p in &built.probes {
         if let Some(w) = &p.warning {
             eprintln!("warning: {w}");
@@ -306,6 +311,7 @@ fn simulate(path: &Path, pattern: Option<&Path>, out: Option<PathBuf>) -> Result
         None,
     )
     .context("writing results")?;
+    optimise::write_pattern(&model.mesh, &level, &dir).context("writing the pattern")?;
     match &eq.status {
         SolveStatus::Converged => {
             eprintln!("converged; results in {}", dir.display());

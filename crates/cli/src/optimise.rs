@@ -119,6 +119,11 @@ pub fn run(args: OptimiseArgs) -> Result<u8, CommandError> {
     std::fs::create_dir_all(&dir)
         .with_context(|| format!("cannot create {}", dir.display()))
         .map_err(failed)?;
+    if !matches!(d.objective, Some(design::Objective::Path { .. })) {
+        output::write_design_copy(&dir, &design_text)
+            .with_context(|| format!("writing {}", dir.join("design.json").display()))
+            .map_err(failed)?;
+    }
     let settings = DriverSettings {
         method: match opt.method {
             OptimizerMethod::Mma => Method::Mma,
@@ -583,6 +588,9 @@ fn run_path(mut r: PathRun<'_>) -> Result<u8, CommandError> {
         let folder = format!("target-{:02}", k + 1);
         let sub = r.dir.join(&folder);
         std::fs::create_dir_all(&sub).map_err(failed)?;
+        output::write_design_copy(&sub, r.design_text)
+            .with_context(|| format!("writing {}", sub.join("design.json").display()))
+            .map_err(failed)?;
         let x = ev.equilibrium.state.positions[r.node];
         let err =
             ((x[0] - target[0]).powi(2) + (x[1] - target[1]).powi(2) + (x[2] - target[2]).powi(2))

@@ -1,5 +1,6 @@
-//! Result files of the commands: result.json (SPEC §4), deformed.png, shape.vtu, and for
-//! optimisation pattern.csv, pattern.png, history.csv, history.png. All written atomically.
+//! Result files of the commands: result.json (SPEC §4), deformed.png, shape.vtu, design.json
+//! (a copy of the design file), and for optimisation pattern.csv, pattern.png, history.csv,
+//! history.png. All written atomically.
 
 use std::path::Path;
 
@@ -9,6 +10,12 @@ use lce_fem::solver::{Equilibrium, SolveStatus};
 use serde_json::{json, Value};
 
 use crate::{atomic, build, design, render, vtu};
+
+/// design.json: a copy of the design file (its text as read), so that the output folder is
+/// self-contained (`render DIR` takes the mesh from it).
+pub fn write_design_copy(dir: &Path, design_text: &str) -> std::io::Result<()> {
+    atomic::write_atomic(&dir.join("design.json"), design_text.as_bytes())
+}
 
 pub fn probes_json(built: &build::Built, state: &ShellState) -> Value {
     let mut m = serde_json::Map::new();
