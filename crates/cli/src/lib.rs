@@ -10,4 +10,5 @@ pub mod inverse;
 pub mod optimise;
 pub mod output;
 pub mod render;
+pub mod render_command;
 pub mod vtu;
