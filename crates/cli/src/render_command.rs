@@ -339,11 +339,11 @@ pub fn run(args: RenderArgs) -> Result<u8, CommandError> {
             render::mask_png(&out, &polygons, &level, bounds, ppu, dpi).map_err(render_failed)?;
         let grey = level
             .iter()
-            .filter(|&&l| l > 1e-6 && l < 1.0 - 1e-6)
+            .filter(|&&l| (l * 255.0).round() > 0.0 && (l * 255.0).round() < 255.0)
             .count();
         if grey > 0 {
             eprintln!(
-                "warning: {grey} of {n} cells have levels strictly between 0 and 1; the mask prints them grey"
+                "warning: {grey} of {n} cells have levels that print grey (8-bit value 1 to 254, not black or white)"
             );
         }
         println!(
