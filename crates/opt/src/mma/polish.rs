@@ -31,9 +31,25 @@
 //!   g'_ij = p_ij/(U−x)² − q_ij/(x−L)²,   φ'_j = 2P_j/(U−x)³ + 2Q_j/(x−L)³.
 //! ```
 //!
-//! Newton's method started at Clarabel's λ converges in a few steps. The
-//! result is accepted only if every sign condition holds and the
-//! subproblem's KKT residual decreased; otherwise Clarabel's solution stands.
+//! Newton's method started at Clarabel's λ converges in a few steps.
+//!
+//! Clarabel runs with a loose tolerance (module `socp`), so a constraint
+//! that is nearly degenerate (λ_i and its slack s_i both below the
+//! tolerance) can be put on the wrong side. The Newton result then shows
+//! it: an active constraint whose full Newton step would make λ_i negative
+//! stalls the line search on λ ≥ 0, an inactive one comes out with s_i < 0,
+//! an elastic one with y_i < 0, a multiplier-bounded one with μ_i < 0, and
+//! likewise for `z`. Each such constraint is moved to the other side and
+//! Newton restarted from the last point, at most m + 1 times (the classic
+//! primal–dual active-set update on the m-dimensional dual). At the default
+//! tolerance 1e-2 one of the 200 subproblems of `designs/pinch.json` needed
+//! a revision, and a random three-constraint MMA run (n = 1200, 40 updates)
+//! needed 24; without them each would have fallen back to a second Clarabel
+//! solve at 1e-9, about 20–30 interior-point iterations.
+//!
+//! The result is accepted only if every sign condition holds and the
+//! subproblem's KKT residual decreased; otherwise Clarabel's solution stands
+//! (and the caller re-solves at the fallback tolerance).
 
 use super::subproblem::{MmaSubproblem, SubproblemSolution};
 use super::MmaMultipliers;
@@ -129,181 +145,328 @@ fn evaluate(sub: &MmaSubproblem, lam: &[f64]) -> Eval {
     Eval { x, fhat, h, dpsi }
 }
 
-/// Attempts to polish `sol` (see module docs). Returns `None` if the
-/// polished point is not better or violates a sign condition.
-pub(crate) fn polish(sub: &MmaSubproblem, sol: &SubproblemSolution) -> Option<SubproblemSolution> {
-    let m = sub.m;
-    let mu0 = &sol.mult;
-    // Active set from complementarity pairs of Clarabel's solution.
-    let kinds: Vec<Kind> = (0..m)
-        .map(|i| {
-            if sub.d[i] == 0.0 && mu0.y[i] > mu0.mu[i] {
-                Kind::Elastic
-            } else if mu0.lambda[i] > mu0.s[i] {
-                Kind::Lambda
-            } else {
-                Kind::Inactive
-            }
-        })
-        .collect();
-    let z_active = mu0.z > mu0.zet;
+/// Which constraints (and `z`) the Newton system treats as active.
+#[derive(Clone, Debug, PartialEq)]
+struct ActiveSet {
+    kinds: Vec<Kind>,
+    z_active: bool,
+}
 
-    let mut lam: Vec<f64> = (0..m)
-        .map(|i| match kinds[i] {
-            Kind::Inactive => 0.0,
-            Kind::Lambda => mu0.lambda[i],
-            Kind::Elastic => sub.c[i],
-        })
-        .collect();
-    let mut yel: Vec<f64> = (0..m)
-        .map(|i| {
-            if kinds[i] == Kind::Elastic {
-                mu0.y[i]
-            } else {
-                0.0
-            }
-        })
-        .collect();
-    let mut z = if z_active { mu0.z } else { 0.0 };
+/// Unknowns of the Newton system: λ (fixed at 0 or `c_i` where not
+/// unknown), the elastic `y_i` of [`Kind::Elastic`] constraints, and `z`.
+#[derive(Clone)]
+struct DualPoint {
+    lam: Vec<f64>,
+    yel: Vec<f64>,
+    z: f64,
+}
 
-    // unknown layout: one per active constraint (λ_i or y_i), then z.
-    let act: Vec<usize> = (0..m).filter(|&i| kinds[i] != Kind::Inactive).collect();
-    let nu = act.len() + usize::from(z_active);
-    let y_of = |i: usize, lam: &[f64], yel: &[f64]| -> f64 {
-        match kinds[i] {
-            Kind::Elastic => yel[i],
-            _ if sub.d[i] > 0.0 => ((lam[i] - sub.c[i]) / sub.d[i]).max(0.0),
+/// Result of Newton's method on one active set.
+enum Attempt {
+    /// Converged and every sign condition holds.
+    Optimal(DualPoint, Eval),
+    /// Converged with a sign condition violated, or stalled because some
+    /// λ_i would turn negative: the revised active set and its start.
+    Revise(ActiveSet, DualPoint),
+    /// Stalled with no constraint to blame.
+    Failed,
+}
+
+impl ActiveSet {
+    /// Active set read off the complementarity pairs of Clarabel's solution.
+    fn from_solution(sub: &MmaSubproblem, mult: &MmaMultipliers) -> Self {
+        let kinds = (0..sub.m)
+            .map(|i| {
+                if sub.d[i] == 0.0 && mult.y[i] > mult.mu[i] {
+                    Kind::Elastic
+                } else if mult.lambda[i] > mult.s[i] {
+                    Kind::Lambda
+                } else {
+                    Kind::Inactive
+                }
+            })
+            .collect();
+        Self {
+            kinds,
+            z_active: mult.z > mult.zet,
+        }
+    }
+
+    /// Newton start on this set from Clarabel's multipliers.
+    fn start(&self, sub: &MmaSubproblem, mult: &MmaMultipliers) -> DualPoint {
+        let lam = (0..sub.m)
+            .map(|i| match self.kinds[i] {
+                Kind::Inactive => 0.0,
+                Kind::Lambda => mult.lambda[i].max(0.0),
+                Kind::Elastic => sub.c[i],
+            })
+            .collect();
+        let yel = (0..sub.m)
+            .map(|i| match self.kinds[i] {
+                Kind::Elastic => mult.y[i].max(0.0),
+                _ => 0.0,
+            })
+            .collect();
+        DualPoint {
+            lam,
+            yel,
+            z: if self.z_active { mult.z.max(0.0) } else { 0.0 },
+        }
+    }
+
+    /// `y_i` implied by the dual point: the unknown for elastic constraints,
+    /// `(λ_i − c_i)⁺/d_i` when `d_i > 0`, else 0.
+    fn y(&self, sub: &MmaSubproblem, pt: &DualPoint, i: usize) -> f64 {
+        match self.kinds[i] {
+            Kind::Elastic => pt.yel[i],
+            _ if sub.d[i] > 0.0 => ((pt.lam[i] - sub.c[i]) / sub.d[i]).max(0.0),
             _ => 0.0,
         }
-    };
-    let scale = 1.0 + sub.b.iter().fold(0.0f64, |a, v| a.max(v.abs())) + sub.a0;
-    let residual = |ev: &Eval, lam: &[f64], yel: &[f64], z: f64| -> Vec<f64> {
-        let mut f = Vec::with_capacity(nu);
-        for &i in &act {
-            f.push(ev.fhat[i] - sub.a[i] * z - y_of(i, lam, yel) - sub.b[i]);
-        }
-        if z_active {
-            f.push(sub.a0 - (0..m).map(|k| sub.a[k] * lam[k]).sum::<f64>());
+    }
+
+    /// Active constraints, in the order of the Newton unknowns.
+    fn active(&self) -> Vec<usize> {
+        (0..self.kinds.len())
+            .filter(|&i| self.kinds[i] != Kind::Inactive)
+            .collect()
+    }
+
+    /// `f̂_i − a_i z − y_i − b_i` on the active constraints, then
+    /// `a0 − aᵀλ` if `z` is active.
+    fn residual(&self, sub: &MmaSubproblem, ev: &Eval, pt: &DualPoint, act: &[usize]) -> Vec<f64> {
+        let mut f: Vec<f64> = act
+            .iter()
+            .map(|&i| ev.fhat[i] - sub.a[i] * pt.z - self.y(sub, pt, i) - sub.b[i])
+            .collect();
+        if self.z_active {
+            f.push(sub.a0 - dot(&sub.a, &pt.lam));
         }
         f
-    };
-    let norm = |f: &[f64]| f.iter().map(|v| v * v).sum::<f64>().sqrt();
+    }
 
-    let mut ev = evaluate(sub, &lam);
-    let mut f = residual(&ev, &lam, &yel, z);
-    let mut fnorm = norm(&f);
-    for _ in 0..30 {
-        if fnorm <= 1e-14 * scale {
-            break;
-        }
-        // Jacobian
+    /// Jacobian of [`residual`](Self::residual) with respect to the
+    /// unknowns (λ_i or y_i per active constraint, then z).
+    fn jacobian(
+        &self,
+        sub: &MmaSubproblem,
+        ev: &Eval,
+        pt: &DualPoint,
+        act: &[usize],
+    ) -> DMatrix<f64> {
+        let m = sub.m;
+        let nu = act.len() + usize::from(self.z_active);
         let mut jac = DMatrix::<f64>::zeros(nu, nu);
         for (r, &i) in act.iter().enumerate() {
-            for (cidx, &k) in act.iter().enumerate() {
-                jac[(r, cidx)] = match kinds[k] {
+            for (col, &k) in act.iter().enumerate() {
+                jac[(r, col)] = match self.kinds[k] {
                     Kind::Lambda => {
                         let mut v = ev.h[i * m + k];
-                        if i == k && sub.d[i] > 0.0 && lam[i] > sub.c[i] {
+                        if i == k && sub.d[i] > 0.0 && pt.lam[i] > sub.c[i] {
                             v -= 1.0 / sub.d[i];
                         }
                         v
                     }
-                    Kind::Elastic => {
-                        if i == k {
-                            -1.0
-                        } else {
-                            0.0
-                        }
-                    }
-                    Kind::Inactive => unreachable!(),
+                    Kind::Elastic if i == k => -1.0,
+                    Kind::Elastic | Kind::Inactive => 0.0,
                 };
             }
-            if z_active {
+            if self.z_active {
                 jac[(r, nu - 1)] = -sub.a[i];
             }
         }
-        if z_active {
-            for (cidx, &k) in act.iter().enumerate() {
-                if kinds[k] == Kind::Lambda {
-                    jac[(nu - 1, cidx)] = -sub.a[k];
+        if self.z_active {
+            for (col, &k) in act.iter().enumerate() {
+                if self.kinds[k] == Kind::Lambda {
+                    jac[(nu - 1, col)] = -sub.a[k];
                 }
             }
         }
-        let rhs = -DVector::from_vec(f.clone());
-        let step = jac.lu().solve(&rhs)?;
-        // backtracking on ‖F‖
-        let mut t = 1.0;
-        let mut accepted = false;
-        for _ in 0..30 {
-            let mut lam_t = lam.clone();
-            let mut yel_t = yel.clone();
-            let mut z_t = z;
-            for (cidx, &k) in act.iter().enumerate() {
-                match kinds[k] {
-                    Kind::Lambda => lam_t[k] += t * step[cidx],
-                    Kind::Elastic => yel_t[k] += t * step[cidx],
-                    Kind::Inactive => {}
-                }
-            }
-            if z_active {
-                z_t += t * step[nu - 1];
-            }
-            // λ must stay ≥ 0 so that P, Q > 0
-            if lam_t.iter().any(|&l| l < 0.0) {
-                t *= 0.5;
-                continue;
-            }
-            let ev_t = evaluate(sub, &lam_t);
-            let f_t = residual(&ev_t, &lam_t, &yel_t, z_t);
-            let fn_t = norm(&f_t);
-            if fn_t < fnorm || fn_t <= 1e-14 * scale {
-                lam = lam_t;
-                yel = yel_t;
-                z = z_t;
-                ev = ev_t;
-                f = f_t;
-                fnorm = fn_t;
-                accepted = true;
-                break;
-            }
-            t *= 0.5;
-        }
-        if !accepted {
-            break;
-        }
-    }
-    if fnorm.is_nan() || fnorm > 1e-9 * scale {
-        return None;
+        jac
     }
 
-    // assemble multipliers and check sign conditions
-    let tol = 1e-10 * scale;
-    let y: Vec<f64> = (0..m).map(|i| y_of(i, &lam, &yel)).collect();
-    let mut s = vec![0.0; m];
-    for i in 0..m {
-        if kinds[i] == Kind::Inactive {
-            s[i] = sub.b[i] + sub.a[i] * z + y[i] - ev.fhat[i];
+    /// `pt + t · step`, the step laid out as the unknowns.
+    fn advance(&self, pt: &DualPoint, step: &DVector<f64>, t: f64, act: &[usize]) -> DualPoint {
+        let mut next = pt.clone();
+        for (col, &k) in act.iter().enumerate() {
+            match self.kinds[k] {
+                Kind::Lambda => next.lam[k] += t * step[col],
+                Kind::Elastic => next.yel[k] += t * step[col],
+                Kind::Inactive => {}
+            }
+        }
+        if self.z_active {
+            next.z += t * step[act.len()];
+        }
+        next
+    }
+
+    /// Newton's method with backtracking on ‖F‖ (λ kept ≥ 0 so that
+    /// `P, Q > 0`), then the sign conditions of the result.
+    fn solve(&self, sub: &MmaSubproblem, start: DualPoint, mult0: &MmaMultipliers) -> Attempt {
+        let m = sub.m;
+        let act = self.active();
+        let scale = 1.0 + sub.b.iter().fold(0.0f64, |a, v| a.max(v.abs())) + sub.a0;
+        let mut pt = start;
+        let mut ev = evaluate(sub, &pt.lam);
+        let mut fnorm = norm(&self.residual(sub, &ev, &pt, &act));
+        // the last full Newton step, to tell which λ_i want to leave λ ≥ 0
+        let mut last_step: Option<DVector<f64>> = None;
+        for _ in 0..30 {
+            if fnorm <= 1e-14 * scale {
+                break;
+            }
+            let rhs = -DVector::from_vec(self.residual(sub, &ev, &pt, &act));
+            let Some(step) = self.jacobian(sub, &ev, &pt, &act).lu().solve(&rhs) else {
+                return Attempt::Failed;
+            };
+            let mut t = 1.0;
+            let mut accepted = false;
+            for _ in 0..30 {
+                let trial = self.advance(&pt, &step, t, &act);
+                if trial.lam.iter().any(|&l| l < 0.0) {
+                    t *= 0.5;
+                    continue;
+                }
+                let ev_t = evaluate(sub, &trial.lam);
+                let fn_t = norm(&self.residual(sub, &ev_t, &trial, &act));
+                if fn_t < fnorm || fn_t <= 1e-14 * scale {
+                    (pt, ev, fnorm) = (trial, ev_t, fn_t);
+                    accepted = true;
+                    break;
+                }
+                t *= 0.5;
+            }
+            last_step = Some(step);
+            if !accepted {
+                break;
+            }
+        }
+        if fnorm.is_nan() {
+            return Attempt::Failed;
+        }
+        if fnorm > 1e-9 * scale {
+            // Stalled: drop the active constraints whose full Newton step
+            // would make λ_i negative (they are inactive at the optimum).
+            let Some(step) = last_step else {
+                return Attempt::Failed;
+            };
+            let mut next = self.clone();
+            for (col, &k) in act.iter().enumerate() {
+                if self.kinds[k] == Kind::Lambda && pt.lam[k] + step[col] < 0.0 {
+                    next.kinds[k] = Kind::Inactive;
+                }
+            }
+            if next == *self {
+                return Attempt::Failed;
+            }
+            let start = next.restart(self, sub, &pt, mult0);
+            return Attempt::Revise(next, start);
+        }
+
+        // sign conditions; a violated one moves its constraint to the other side
+        let tol = 1e-10 * scale;
+        let mut next = self.clone();
+        for i in 0..m {
+            let y = self.y(sub, &pt, i);
+            match self.kinds[i] {
+                Kind::Inactive => {
+                    if sub.b[i] + sub.a[i] * pt.z + y - ev.fhat[i] < -tol {
+                        next.kinds[i] = Kind::Lambda;
+                    }
+                }
+                Kind::Lambda => {
+                    if sub.c[i] + sub.d[i] * y - pt.lam[i] < -tol {
+                        next.kinds[i] = Kind::Elastic;
+                    }
+                }
+                Kind::Elastic => {
+                    if y < -tol {
+                        next.kinds[i] = Kind::Lambda;
+                    }
+                }
+            }
+        }
+        if self.z_active {
+            next.z_active = pt.z >= -tol;
+        } else {
+            next.z_active = sub.a0 - dot(&sub.a, &pt.lam) < -tol;
+        }
+        if next == *self {
+            Attempt::Optimal(pt, ev)
+        } else {
+            let start = next.restart(self, sub, &pt, mult0);
+            Attempt::Revise(next, start)
         }
     }
-    let mu: Vec<f64> = (0..m)
-        .map(|i| sub.c[i] + sub.d[i] * y[i] - lam[i])
+
+    /// Start on this set, revised from `prev`, at `prev`'s last point:
+    /// constraints (and `z`) that changed kind start from Clarabel's values.
+    fn restart(
+        &self,
+        prev: &ActiveSet,
+        sub: &MmaSubproblem,
+        last: &DualPoint,
+        mult0: &MmaMultipliers,
+    ) -> DualPoint {
+        let fresh = self.start(sub, mult0);
+        let mut pt = last.clone();
+        for i in 0..sub.m {
+            if self.kinds[i] != prev.kinds[i] {
+                pt.lam[i] = fresh.lam[i];
+                pt.yel[i] = fresh.yel[i];
+            }
+        }
+        if self.z_active != prev.z_active {
+            pt.z = fresh.z;
+        }
+        pt
+    }
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(u, v)| u * v).sum()
+}
+
+fn norm(f: &[f64]) -> f64 {
+    f.iter().map(|v| v * v).sum::<f64>().sqrt()
+}
+
+/// Attempts to polish `sol` (see module docs). Returns `None` if no active
+/// set tried gives a point that satisfies the sign conditions, or if the
+/// polished point does not lower the subproblem KKT residual.
+pub(crate) fn polish(sub: &MmaSubproblem, sol: &SubproblemSolution) -> Option<SubproblemSolution> {
+    let (n, m) = (sub.n, sub.m);
+    let mult0 = &sol.mult;
+    let mut set = ActiveSet::from_solution(sub, mult0);
+    let mut start = set.start(sub, mult0);
+    let (pt, ev) = 'revise: {
+        // each revision moves at least one constraint or z: m + 1 revisions
+        // are enough to move every one of them once
+        for _ in 0..=m + 1 {
+            match set.solve(sub, start, mult0) {
+                Attempt::Optimal(pt, ev) => break 'revise (pt, ev),
+                Attempt::Revise(next, next_start) => (set, start) = (next, next_start),
+                Attempt::Failed => return None,
+            }
+        }
+        return None;
+    };
+
+    let y: Vec<f64> = (0..m).map(|i| set.y(sub, &pt, i)).collect();
+    let s: Vec<f64> = (0..m)
+        .map(|i| match set.kinds[i] {
+            Kind::Inactive => sub.b[i] + sub.a[i] * pt.z + y[i] - ev.fhat[i],
+            _ => 0.0,
+        })
         .collect();
-    let zet = if z_active {
+    let mu: Vec<f64> = (0..m)
+        .map(|i| sub.c[i] + sub.d[i] * y[i] - pt.lam[i])
+        .collect();
+    let zet = if set.z_active {
         0.0
     } else {
-        sub.a0 - (0..m).map(|k| sub.a[k] * lam[k]).sum::<f64>()
+        sub.a0 - dot(&sub.a, &pt.lam)
     };
-    let bad = |v: f64| v < -tol;
-    if lam.iter().any(|&v| bad(v))
-        || y.iter().any(|&v| bad(v))
-        || s.iter().any(|&v| bad(v))
-        || mu.iter().any(|&v| bad(v))
-        || bad(z)
-        || bad(zet)
-    {
-        return None;
-    }
-    let n = sub.n;
     let mut xsi = vec![0.0; n];
     let mut eta = vec![0.0; n];
     for j in 0..n {
@@ -313,15 +476,16 @@ pub(crate) fn polish(sub: &MmaSubproblem, sol: &SubproblemSolution) -> Option<Su
             eta[j] = -ev.dpsi[j];
         }
     }
+    let pos = |v: &[f64]| v.iter().map(|a| a.max(0.0)).collect::<Vec<f64>>();
     let mult = MmaMultipliers {
-        lambda: lam.iter().map(|v| v.max(0.0)).collect(),
-        y: y.iter().map(|v| v.max(0.0)).collect(),
-        z: z.max(0.0),
+        lambda: pos(&pt.lam),
+        y: pos(&y),
+        z: pt.z.max(0.0),
         xsi,
         eta,
-        mu: mu.iter().map(|v| v.max(0.0)).collect(),
+        mu: pos(&mu),
         zet: zet.max(0.0),
-        s: s.iter().map(|v| v.max(0.0)).collect(),
+        s: pos(&s),
     };
     let polished = SubproblemSolution {
         x: ev.x,
@@ -332,9 +496,5 @@ pub(crate) fn polish(sub: &MmaSubproblem, sol: &SubproblemSolution) -> Option<Su
     };
     let before = sub.kkt_residual(&sol.x, &sol.mult).norm2;
     let after = sub.kkt_residual(&polished.x, &polished.mult).norm2;
-    if after <= before {
-        Some(polished)
-    } else {
-        None
-    }
+    (after <= before).then_some(polished)
 }
