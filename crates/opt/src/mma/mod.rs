@@ -33,9 +33,10 @@ use crate::OptError;
 
 /// Options of the Clarabel subproblem solver.
 ///
-/// Defaults: stage-1 tolerances 1e-4 (Clarabel only has to identify the
+/// Defaults: stage-1 tolerances 1e-2 (Clarabel only has to identify the
 /// active set and approximate multipliers; the Newton polish then solves the
-/// subproblem to ~1e-14), fallback tolerance 1e-9, QDLDL, no equilibration
+/// subproblem to ~1e-14, see the `socp` module docs for the measurements
+/// behind this choice), fallback tolerance 1e-9, QDLDL, no equilibration
 /// and no iterative refinement (the data are pre-scaled; both cost time and
 /// did not change the polished iterates in our tests), solver reused between
 /// iterations. With `polish = false` set the `tol_*` fields to ~1e-9 yourself:
@@ -77,10 +78,10 @@ pub struct ClarabelOptions {
 impl Default for ClarabelOptions {
     fn default() -> Self {
         Self {
-            tol_gap_abs: 1e-4,
-            tol_gap_rel: 1e-4,
-            tol_feas: 1e-4,
-            tol_ktratio: 1e-4,
+            tol_gap_abs: 1e-2,
+            tol_gap_rel: 1e-2,
+            tol_feas: 1e-2,
+            tol_ktratio: 1e-2,
             fallback_tol: 1e-9,
             max_iter: 100,
             equilibrate: false,

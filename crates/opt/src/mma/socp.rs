@@ -30,10 +30,31 @@
 //!
 //! Scaling (so that the data keep magnitude ≈ 1 from one MMA iteration to
 //! the next, which makes Clarabel's own equilibration unnecessary; it is off
-//! by default): the objective is divided by
-//! `s0 = max(a0, max_j max(p0_j/t_j, q0_j/τ_j))`, constraint row `i` by
-//! `σ_i = max_j max(p_ij/t_j, q_ij/τ_j)`, and `y_i = (s0/c_i) ỹ_i`,
-//! `z = (s0/a0) z̃` so that every cost coefficient is ≤ 1. Without the `y, z`
+//! by default). Clarabel starts every solve from a point whose cone
+//! multipliers are of order one, and at the optimum the multiplier of the
+//! cone of `ŵ_j` is the cost of `ŵ_j` in the Lagrangian,
+//! `(p0_j + Σ_i λ_i p_ij)/(t_j s0)` (`v̂_j` likewise with `q`, `τ`). The
+//! objective is therefore divided by the root mean square of these costs,
+//!
+//! ```text
+//!   s0 = rms_j { (p0_j + Σ_i λ̂_i p_ij)/t_j,  (q0_j + Σ_i λ̂_i q_ij)/τ_j },
+//!   λ̂_i = a0 / Σ_k a_k  if a_i > 0,  else 0,
+//! ```
+//!
+//! with `λ̂` a guess of the multipliers' size that satisfies `Σ a_i λ̂_i = a0`
+//! (the stationarity condition of `z` when `z > 0`): zero in the ordinary
+//! problem, where the objective sets the size, and the share of `a0` of each
+//! bounded function in a min–max problem, where `f0 = 0` and the constraints
+//! set it. Dividing by the largest coefficient instead (earlier versions)
+//! leaves the typical cost at about `1/n` when `∂f0/∂x_j ~ 1/n` (means, as in
+//! topology optimisation), so Clarabel started `n` times too far from the
+//! optimal multipliers: measured with the default tolerances of then (1e-4),
+//! 10 → 7 interior-point iterations on the `bench_mma` subproblem at
+//! n = 1e3, m = 1, 14 → 8 at m = 3, and on average 11.4 → 9.4 per update over
+//! the 200 updates of `designs/pinch.json`; without `λ̂` the min–max truss of
+//! the reference tests needs 10–12 instead of 5–7. Constraint row `i` is
+//! divided by `σ_i = max_j max(p_ij/t_j, q_ij/τ_j)`, and `y_i = (s0/c_i) ỹ_i`,
+//! `z = (s0/a0) z̃` so that the costs of `ỹ`, `z̃` are 1. Without the `y, z`
 //! scaling the penalty `c_i/s0` (up to 1e8 in topology optimisation, where
 //! `∂f0/∂x_j ~ 1/n`) dominates `‖q‖`; we measured 30–40 % more interior-point
 //! iterations, and `DualInfeasible` misdetections on the min–max truss.
@@ -50,13 +71,22 @@
 //! the square root of the interior-point parameter (module `polish`), so
 //! Clarabel is used to find the *active set and multipliers*, and the
 //! Newton polish makes the solution exact. Clarabel therefore runs with a
-//! loose tolerance (`ClarabelOptions::tol_*`, default 1e-4); only if the
-//! polish is rejected is the same solver re-run with
-//! `ClarabelOptions::fallback_tol` (default 1e-9) and polished again. On
-//! Svanberg's beam, toy and truss problems and a separable 2 000-variable
-//! problem the MMA iterates were identical (to the printed digits) for
-//! stage-1 tolerances from 1e-3 to 1e-8, with 35–45 % fewer interior-point
-//! iterations at 1e-4 than at 1e-8.
+//! loose tolerance (`ClarabelOptions::tol_*`, default 1e-2: multipliers to
+//! about 1 %, well inside the basin of the polish's Newton method, which
+//! also revises the active set where Clarabel left a constraint undecided);
+//! only if the polish is rejected is the same solver re-run with
+//! `ClarabelOptions::fallback_tol` (default 1e-9) and polished again. The
+//! polished solution is the subproblem's optimum to ~1e-14 whatever the
+//! stage-1 tolerance, so the tolerance only trades interior-point
+//! iterations against how rough a start the polish gets. Interior-point
+//! iterations per update, averaged over the 200 updates of
+//! `designs/pinch.json` (n = 1200, m = 1), with every update polished at
+//! stage 1: 9.4 / 7.8 / 6.3 / 5.4 / 4.6 at tolerances
+//! 1e-4 / 1e-3 / 1e-2 / 3e-2 / 1e-1 (11.4 at 1e-4 before the scaling above).
+//! 1e-2 is preferred to the looser values so that Clarabel's multipliers
+//! still carry about two digits and the polish remains a refinement of
+//! Clarabel's answer; it takes 4–6 iterations on the `bench_mma`
+//! subproblems.
 //!
 //! # Solver reuse
 //!
@@ -64,10 +94,14 @@
 //! structural zeros kept, `DefaultSolver::update_{P,q,A,b}` overwrite the
 //! values in place, which skips Clarabel's setup (copy, equilibration, KKT
 //! assembly, AMD ordering and symbolic factorisation). Measured with
-//! `examples/bench_mma.rs` (2 shared cores, m = 1): one MMA update takes
-//! 20 / 270 / 3400 ms with a fresh build and 17 / 240 / 3000 ms with reuse at
-//! n = 1e3 / 1e4 / 1e5; the per-iteration cost is dominated by Clarabel's
-//! interior-point iterations (QDLDL factor/solve and the 2n cone updates).
+//! `examples/bench_mma.rs` (2 shared cores under load, process CPU time,
+//! m = 1): one MMA update takes 23 / 284 / 1718 ms with a fresh build and
+//! 16 / 215 / 1226 ms with reuse at n = 1e3 / 1e4 / 1e5. The time is
+//! Clarabel's interior-point iterations: per iteration one QDLDL
+//! factorisation of the (11n)-dimensional KKT matrix and three solves (about
+//! 45 % of the instructions, by callgrind), the step length, scaling and
+//! centring updates of the 2n cones (about 20 %), and vector work; data
+//! update, subproblem build and polish together take about 2 %.
 
 use super::subproblem::{MmaSubproblem, SubproblemSolution};
 use super::{ClarabelOptions, MmaMultipliers};
@@ -240,10 +274,24 @@ impl Values {
             h.push(tj.min(tauj));
         }
         let tiny = f64::MIN_POSITIVE.sqrt();
-        let mut s0: f64 = tiny.max(sub.a0);
+        // s0: rms of the Lagrangian's costs of ŵ, v̂ at the multiplier guess λ̂
+        // (module docs)
+        let a_sum: f64 = sub.a.iter().sum();
+        let lam_guess: Vec<f64> = sub
+            .a
+            .iter()
+            .map(|&a| if a > 0.0 { sub.a0 / a_sum } else { 0.0 })
+            .collect();
+        let mut sq = 0.0;
         for j in 0..n {
-            s0 = s0.max(sub.p0[j] / t[j]).max(sub.q0[j] / tau[j]);
+            let (mut pj, mut qj) = (sub.p0[j], sub.q0[j]);
+            for (i, &l) in lam_guess.iter().enumerate() {
+                pj += l * sub.p[i * n + j];
+                qj += l * sub.q[i * n + j];
+            }
+            sq += (pj / t[j]).powi(2) + (qj / tau[j]).powi(2);
         }
+        let s0 = tiny.max((sq / (2 * n).max(1) as f64).sqrt());
         let mut sigma = vec![tiny; m];
         for (i, sig) in sigma.iter_mut().enumerate() {
             let (pr, qr) = (&sub.p[i * n..(i + 1) * n], &sub.q[i * n..(i + 1) * n]);
