@@ -1,6 +1,6 @@
 //! lce-design: where to shine light on an LCE shell so that it bends into a wanted shape.
 
-use lce_design::render_command::{self, LengthUnit};
+use lce_design::render_command;
 use lce_design::{build, design, gradcheck, inverse, optimise, output};
 
 use std::path::{Path, PathBuf};
@@ -61,31 +61,7 @@ enum Command {
     /// The pattern picture again, from a run folder (its pattern.csv and design.json) or a
     /// pattern file: at report quality (default), or with --mask as a printable mask at the
     /// shell's true size.
-    Render {
-        /// A simulate or optimise output folder, or a pattern.csv file.
-        #[arg(value_name = "DIR_OR_PATTERN")]
-        input: PathBuf,
-        /// The design the pattern belongs to (default: design.json in the folder, or next to
-        /// the pattern file).
-        #[arg(long)]
-        design: Option<PathBuf>,
-        /// Output PNG (default: pattern-report.png or pattern-mask.png in the folder;
-        /// NAME-report.png or NAME-mask.png next to a pattern file NAME.csv).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Print resolution in dots per inch, 50 to 2400. Report: the image is 160 mm wide
-        /// printed at this resolution (round(dpi * 160 / 25.4) pixels); mask: dpi / 25.4
-        /// pixels per mm. Written into the PNG (pHYs).
-        #[arg(long, default_value_t = render_command::DEFAULT_DPI, allow_negative_numbers = true)]
-        dpi: f64,
-        /// A printable mask at physical scale: the pattern only (lit white, dark and outside
-        /// the shell black), no margin, outline or scale bar.
-        #[arg(long)]
-        mask: bool,
-        /// Length unit of the design's coordinates.
-        #[arg(long, value_enum, default_value_t = LengthUnit::Mm)]
-        unit: LengthUnit,
-    },
+    Render(render_command::RenderArgs),
     /// Validate a design file and print what it describes.
     Check { design: PathBuf },
     /// Inverse design: fit a lookup curve of pattern centre against target ratio.
@@ -173,22 +149,7 @@ fn main() -> ExitCode {
             out,
         } => simulate(&design, pattern.as_deref(), out),
         Command::Check { design } => check(&design),
-        Command::Render {
-            input,
-            design,
-            out,
-            dpi,
-            mask,
-            unit,
-        } => render_command::run(render_command::RenderArgs {
-            input,
-            design,
-            out,
-            dpi,
-            mask,
-            unit,
-        })
-        .map_err(|e| Failure {
+        Command::Render(args) => render_command::run(args).map_err(|e| Failure {
             code: e.code,
             error: e.error,
         }),

@@ -210,16 +210,7 @@ pub fn run(args: OptimiseArgs) -> Result<u8, CommandError> {
     });
     let mut checkpoint_error = None;
     let stop = driver::optimise(&mut pb, &settings, &mut state, &mut |log, st| {
-        let line = format!(
-            "it {:4}  J {:.6e}  g {:+.3e}  change {:.3e}  nd {:.3}  beta {:>4}  {:.2}s",
-            log.iteration,
-            log.objective,
-            log.constraint,
-            log.change,
-            log.non_discreteness,
-            log.beta,
-            log.seconds
-        );
+        let line = progress_line(log);
         match &bar {
             Some(b) => {
                 b.set_position(log.iteration as u64);
@@ -306,35 +297,35 @@ pub fn run(args: OptimiseArgs) -> Result<u8, CommandError> {
     Ok(code)
 }
 
+/// The progress line of one iteration (issue 4: iteration, objective, constraint, change,
+/// non-discreteness, β, seconds).
+fn progress_line(log: &IterationLog) -> String {
+    format!(
+        "it {:4}  J {:.6e}  g {:+.3e}  change {:.3e}  nd {:.3}  beta {:>4}  {:.2}s",
+        log.iteration,
+        log.objective,
+        log.constraint,
+        log.change,
+        log.non_discreteness,
+        log.beta,
+        log.seconds
+    )
+}
+
 /// pattern.csv (element, centroid x, y, level) and pattern.png.
 pub fn write_pattern(mesh: &lce_fem::mesh::Mesh, level: &[f64], dir: &Path) -> anyhow::Result<()> {
     let c = mesh.cell_centroids();
     let c2: Vec<[f64; 2]> = c.iter().map(|p| [p[0], p[1]]).collect();
     design::write_pattern_csv(&dir.join("pattern.csv"), &c2, level)?;
-    let polygons: Vec<Vec<[f64; 2]>> = mesh
-        .cells
-        .iter()
-        .map(|cell| {
-            cell.iter()
-                .map(|&n| [mesh.nodes[n][0], mesh.nodes[n][1]])
-                .collect()
-        })
-        .collect();
-    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for p in &mesh.nodes {
-        for k in 0..2 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
+    let (polygons, bounds) = render::plan_polygons(mesh);
     let w = 1600u32;
-    let aspect = (hi[1] - lo[1]) / (hi[0] - lo[0]).max(1e-12);
+    let aspect = (bounds[3] - bounds[1]) / (bounds[2] - bounds[0]).max(1e-12);
     let h = ((w as f64 * aspect) as u32).clamp(200, 1600);
     render::pattern_png(
         &dir.join("pattern.png"),
         &polygons,
         level,
-        [lo[0], lo[1], hi[0], hi[1]],
+        bounds,
         0.0,
         "",
         render::PatternScale::Size(w, h + 120),
@@ -553,17 +544,7 @@ fn run_path(mut r: PathRun<'_>) -> Result<u8, CommandError> {
             history.push(log.clone());
             let total = before + log.iteration;
             if !quiet {
-                eprintln!(
-                    "target {}/{n_targets}  it {:4}  J {:.6e}  g {:+.3e}  change {:.3e}  nd {:.3}  beta {:>4}  {:.2}s",
-                    k + 1,
-                    log.iteration,
-                    log.objective,
-                    log.constraint,
-                    log.change,
-                    log.non_discreteness,
-                    log.beta,
-                    log.seconds
-                );
+                eprintln!("target {}/{n_targets}  {}", k + 1, progress_line(log));
             }
             let stop_now = stop_after.is_some_and(|s| total >= s);
             let due = every > 0 && total % every == 0;

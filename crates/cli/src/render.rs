@@ -636,6 +636,28 @@ pub enum PatternScale {
     PixelsPerUnit(f64),
 }
 
+/// A mesh's cells as polygons in the reference x–y plane, and their bounding box
+/// [x0, y0, x1, y1]: what the element-exact pattern pictures draw.
+pub fn plan_polygons(mesh: &lce_fem::mesh::Mesh) -> (Vec<Vec<[f64; 2]>>, [f64; 4]) {
+    let polygons = mesh
+        .cells
+        .iter()
+        .map(|cell| {
+            cell.iter()
+                .map(|&n| [mesh.nodes[n][0], mesh.nodes[n][1]])
+                .collect()
+        })
+        .collect();
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in &mesh.nodes {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    (polygons, [lo[0], lo[1], hi[0], hi[1]])
+}
+
 /// The illumination pattern in the xy plane: each element polygon (`polygons[e]`, its
 /// corners in order) filled with grey level `level[e]` (1 white = lit, 0 black = dark),
 /// pixel-exact (every pixel centre belongs to exactly one element; no seams), the outline of

@@ -61,17 +61,30 @@ impl LengthUnit {
 }
 
 /// Command-line options of `render`.
+#[derive(Debug, Clone, clap::Args)]
 pub struct RenderArgs {
-    /// A run folder (with pattern.csv and design.json) or a pattern.csv file.
+    /// A simulate or optimise output folder, or a pattern.csv file.
+    #[arg(value_name = "DIR_OR_PATTERN")]
     pub input: PathBuf,
     /// The design the pattern belongs to (default: design.json in the folder, or next to
     /// the pattern file).
+    #[arg(long)]
     pub design: Option<PathBuf>,
-    /// The output PNG (default: pattern-report.png or pattern-mask.png in the folder; for a
-    /// pattern file NAME.csv, NAME-report.png or NAME-mask.png next to it).
+    /// Output PNG (default: pattern-report.png or pattern-mask.png in the folder;
+    /// NAME-report.png or NAME-mask.png next to a pattern file NAME.csv).
+    #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Print resolution in dots per inch, 50 to 2400. Report: the image is 160 mm wide
+    /// printed at this resolution (round(dpi * 160 / 25.4) pixels); mask: dpi / 25.4
+    /// pixels per mm. Written into the PNG (pHYs).
+    #[arg(long, default_value_t = DEFAULT_DPI, allow_negative_numbers = true)]
     pub dpi: f64,
+    /// A printable mask at physical scale: the pattern only (lit white, dark and outside
+    /// the shell black), no margin, outline or scale bar.
+    #[arg(long)]
     pub mask: bool,
+    /// Length unit of the design's coordinates.
+    #[arg(long, value_enum, default_value_t = LengthUnit::Mm)]
     pub unit: LengthUnit,
 }
 
@@ -303,24 +316,8 @@ pub fn run(args: RenderArgs) -> Result<u8, CommandError> {
         })?;
     }
 
-    let polygons: Vec<Vec<[f64; 2]>> = mesh
-        .cells
-        .iter()
-        .map(|cell| {
-            cell.iter()
-                .map(|&k| [mesh.nodes[k][0], mesh.nodes[k][1]])
-                .collect()
-        })
-        .collect();
-    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for p in &mesh.nodes {
-        for k in 0..2 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
-    let bounds = [lo[0], lo[1], hi[0], hi[1]];
-    let (lx, ly) = (hi[0] - lo[0], hi[1] - lo[1]);
+    let (polygons, bounds) = render::plan_polygons(&mesh);
+    let (lx, ly) = (bounds[2] - bounds[0], bounds[3] - bounds[1]);
     let unit = args.unit.symbol();
 
     if args.mask {
