@@ -30,10 +30,28 @@ fn run(args: &[&str]) {
 
 #[test]
 fn resumed_run_ends_with_the_same_design() {
-    let dir = std::env::temp_dir().join(format!("lce-resume-{}", std::process::id()));
+    assert_resume_matches(DESIGN, "plain", 17);
+}
+
+/// With the non-discreteness bound the optimiser carries two MMA constraints; stopped after
+/// the bound has switched on (at the final β) and resumed, the run still ends bitwise as the
+/// uninterrupted one (the checkpoint used to be refused as having "2 constraints, the design
+/// 1").
+#[test]
+fn resumed_run_with_the_non_discreteness_bound_ends_with_the_same_design() {
+    let design = DESIGN.replace(
+        r#""illuminated_fraction_max": 0.5}"#,
+        r#""illuminated_fraction_max": 0.5, "non_discreteness_max": 0.05}"#,
+    );
+    assert!(design.contains("non_discreteness_max"));
+    assert_resume_matches(&design, "nd", 36);
+}
+
+fn assert_resume_matches(design: &str, tag: &str, stop_after: usize) {
+    let dir = std::env::temp_dir().join(format!("lce-resume-{tag}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let f = dir.join("d.json");
-    std::fs::write(&f, DESIGN).unwrap();
+    std::fs::write(&f, design).unwrap();
     let (a, b) = (dir.join("a"), dir.join("b"));
     run(&[
         "optimise",
@@ -47,11 +65,11 @@ fn resumed_run_ends_with_the_same_design() {
         "--out",
         b.to_str().unwrap(),
         "--stop-after",
-        "17",
+        &stop_after.to_string(),
     ]);
     let stopped: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(b.join("result.json")).unwrap()).unwrap();
-    assert_eq!(stopped["iterations"], 17);
+    assert_eq!(stopped["iterations"], stop_after);
     assert!(b.join("checkpoint.json").exists());
     run(&["optimise", "--resume", b.to_str().unwrap()]);
     let read = |d: &std::path::Path, f: &str| std::fs::read_to_string(d.join(f)).unwrap();
@@ -88,6 +106,7 @@ fn resumed_run_ends_with_the_same_design() {
             .collect()
     };
     assert_eq!(hist(read(&a, "history.csv")), hist(read(&b, "history.csv")));
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// A checkpoint in the format written before path runs could be resumed (no `checksum`, no

@@ -375,10 +375,13 @@ impl Checkpoint {
     /// `targets` for a path objective (None otherwise), at most `max_iterations` per run
     /// (per target for a path)? Catches a checkpoint that was edited or mixed up with another
     /// run's before anything is computed from it.
+    /// `constraints`: the number of MMA constraints of the design (1, or 2 with
+    /// `constraints.non_discreteness_max`).
     pub fn check(
         &self,
         cells: usize,
         nodes: usize,
+        constraints: usize,
         targets: Option<&[[f64; 3]]>,
         max_iterations: usize,
     ) -> anyhow::Result<()> {
@@ -399,9 +402,9 @@ impl Checkpoint {
             ));
         }
         let m = &s.mma;
-        if m.n != cells || m.m != 1 {
+        if m.n != cells || m.m != constraints {
             return Err(anyhow!(
-                "'mma' is for {} variables and {} constraints, the design has {cells} and 1",
+                "'mma' is for {} variables and {} constraints, the design has {cells} and {constraints}",
                 m.n,
                 m.m
             ));
@@ -424,7 +427,7 @@ impl Checkpoint {
                 ("mu", &mu.mu),
                 ("s", &mu.s),
             ] {
-                expect_len(&format!("'mma.multipliers.{k}'"), x.len(), 1)?;
+                expect_len(&format!("'mma.multipliers.{k}'"), x.len(), constraints)?;
             }
         }
         if s.iteration > max_iterations {

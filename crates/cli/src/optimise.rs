@@ -144,6 +144,7 @@ pub fn run(args: OptimiseArgs) -> Result<u8, CommandError> {
         ck.check(
             n,
             pb.model.mesh.n_nodes(),
+            1 + pb.non_discreteness_max.is_some() as usize,
             path_targets,
             settings.max_iterations,
         )
