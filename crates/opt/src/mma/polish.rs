@@ -41,8 +41,8 @@
 //! an elastic one with y_i < 0, a multiplier-bounded one with μ_i < 0, and
 //! likewise for `z`. Each such constraint is moved to the other side and
 //! Newton restarted from the last point, at most m + 1 times (the classic
-//! primal–dual active-set update on the m-dimensional dual). At the default
-//! tolerance 1e-2 one of the 200 subproblems of `designs/pinch.json` needed
+//! primal–dual active-set update on the m-dimensional dual). At the
+//! tolerance 1e-2 (the default then) one of the 200 subproblems of `designs/pinch.json` needed
 //! a revision, and a random three-constraint MMA run (n = 1200, 40 updates)
 //! needed 24; without them each would have fallen back to a second Clarabel
 //! solve at 1e-9, about 20–30 interior-point iterations.

@@ -71,8 +71,8 @@
 //! the square root of the interior-point parameter (module `polish`), so
 //! Clarabel is used to find the *active set and multipliers*, and the
 //! Newton polish makes the solution exact. Clarabel therefore runs with a
-//! loose tolerance (`ClarabelOptions::tol_*`, default 1e-2: multipliers to
-//! about 1 %, well inside the basin of the polish's Newton method, which
+//! loose tolerance (`ClarabelOptions::tol_*`, default 1e-1: multipliers to
+//! about one digit, inside the basin of the polish's Newton method, which
 //! also revises the active set where Clarabel left a constraint undecided);
 //! only if the polish is rejected is the same solver re-run with
 //! `ClarabelOptions::fallback_tol` (default 1e-9) and polished again. The
@@ -82,11 +82,15 @@
 //! iterations per update, averaged over the 200 updates of
 //! `designs/pinch.json` (n = 1200, m = 1), with every update polished at
 //! stage 1: 9.4 / 7.8 / 6.3 / 5.4 / 4.6 at tolerances
-//! 1e-4 / 1e-3 / 1e-2 / 3e-2 / 1e-1 (11.4 at 1e-4 before the scaling above).
-//! 1e-2 is preferred to the looser values so that Clarabel's multipliers
-//! still carry about two digits and the polish remains a refinement of
-//! Clarabel's answer; it takes 4–6 iterations on the `bench_mma`
-//! subproblems.
+//! 1e-4 / 1e-3 / 1e-2 / 3e-2 / 1e-1 (11.4 at 1e-4 before the scaling above;
+//! measured in an earlier version of the driver). With the final driver
+//! (session 3): 6.9 / 6.0 / 5.2 at 1e-2 / 3e-2 / 1e-1 on `pinch.json`,
+//! 5.4 / 6.0 / 4.8 on `tip.json` and 8.4 / 7.7 / 6.3 on `pinch-s08.json`,
+//! every update polished at stage 1 (largest subproblem KKT residual
+//! 9e-14), and 3–5 iterations on the `bench_mma` subproblems (4–6 at 1e-2),
+//! all polished. 1e-1 is the default since then: the stage-1 answer only
+//! has to fix the active set, and the fallback keeps the result exact when
+//! it does not.
 //!
 //! # Solver reuse
 //!
