@@ -92,6 +92,10 @@ pub struct Newton {
     pub linear: LinearSolver,
     pub settings: NewtonSettings,
     pub time_assembly: Duration,
+    /// Assembly time and Newton iterations summed over every solve of this driver (for
+    /// benchmarks; `time_assembly` is that of the last solve).
+    pub total_assembly: Duration,
+    pub total_iterations: usize,
     /// Residual norm below which round-off dominates: 4 ε |X|max √(Σ_e |K̄_e|²).
     pub noise_floor: f64,
     /// Use the current factorisation for the first iteration of the next warm-started
@@ -149,6 +153,8 @@ impl Newton {
             linear: LinearSolver::new(),
             settings,
             time_assembly: Duration::ZERO,
+            total_assembly: Duration::ZERO,
+            total_iterations: 0,
             noise_floor: 4.0 * f64::EPSILON * xmax.max(model.mesh.element_size) * kscale,
             reuse_factorisation: false,
             reuse_first: false,
@@ -351,6 +357,8 @@ impl Newton {
                 _ => self.assembler.evaluate(model, state, &scales, lambda, true),
             };
             self.time_assembly += t.elapsed();
+            self.total_assembly += t.elapsed();
+            self.total_iterations += 1;
             let rn = norm(&ev.residual);
             residuals.push(rn);
             if !rn.is_finite() {
@@ -432,6 +440,7 @@ impl Newton {
                 .evaluate(model, &trial, scales, lambda, false)
                 .residual;
             self.time_assembly += t.elapsed();
+            self.total_assembly += t.elapsed();
             let sa = dot(&r);
             if !sa.is_finite() {
                 alpha *= 0.5;

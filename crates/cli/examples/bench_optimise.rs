@@ -1,0 +1,210 @@
+//! What a design iteration costs, in Newton iterations of the same mesh (issue 4's
+//! performance target), measured in one process.
+//!
+//! Run: `cargo run --release -p lce-design --example bench_optimise -- [DESIGN.json]
+//! [--refine K]` (default designs/pinch.json; `--refine K` divides every cell into K × K,
+//! `--refine 2` is the 4× finer mesh).
+//!
+//! The optimisation runs exactly as `lce-design optimise` runs it, in chunks of 10 design
+//! iterations. After each chunk one Newton iteration of the same mesh (assembly of force and
+//! tangent, numeric factorisation, one solve) is timed three times at the current
+//! equilibrium under the current pattern. That is the factorisation the solver holds at that
+//! point anyway, so the measurement does not change the run. The ratio is then formed chunk
+//! by chunk (mean design iteration of the chunk / fastest of the three Newton iterations
+//! after it), so that the load from other processes on a shared machine, which drifts over
+//! minutes, cancels. The median over the chunks is reported.
+//!
+//! Also printed: the split of a design iteration into equilibrium (assembly, numeric
+//! factorisation, triangular solves), adjoint, and update, summed over the whole run; the
+//! filter's share (its forward and transposed products, timed separately); and the update's
+//! share of the design iteration.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use lce_design::design;
+use lce_design::gradcheck::problem;
+use lce_design::optimise::continuation;
+use lce_opt::driver::{self, DriverSettings, DriverState, IterationLog, Method, StopReason};
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    if v.is_empty() {
+        f64::NAN
+    } else {
+        v[v.len() / 2]
+    }
+}
+
+fn main() -> anyhow::Result<()> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let path = PathBuf::from(
+        args.iter()
+            .find(|a| a.ends_with(".json"))
+            .cloned()
+            .unwrap_or_else(|| "designs/pinch.json".into()),
+    );
+    let refine: usize = args
+        .iter()
+        .position(|a| a == "--refine")
+        .and_then(|i| args.get(i + 1))
+        .map(|v| v.parse())
+        .transpose()?
+        .unwrap_or(1);
+    let text = std::fs::read_to_string(&path)?;
+    let mut d = design::parse_design(&text, &path).map_err(|e| anyhow::anyhow!("{e}"))?;
+    d.mesh.nx *= refine;
+    d.mesh.ny *= refine;
+    let opt = d
+        .optimizer
+        .clone()
+        .ok_or_else(|| anyhow::anyhow!("{}: no optimizer", path.display()))?;
+    let beta_max = d.filter.as_ref().map_or(16.0, |f| f.projection.beta_max);
+    let mut pb = problem(&path, &d, 1.0).map_err(|e| e.error)?;
+    let mut settings = DriverSettings {
+        method: match opt.method {
+            design::OptimizerMethod::Mma => Method::Mma,
+            design::OptimizerMethod::Oc => Method::Oc,
+        },
+        max_iterations: 0,
+        tolerance: opt.tolerance,
+        move_limit: opt.move_limit,
+        asy_init: 0.5,
+        continuation: continuation(beta_max, opt.max_iterations),
+    };
+    let n = pb.model.n_cells();
+    println!(
+        "{} (refine {refine}): {n} cells, {} equations, {} threads",
+        d.name,
+        pb.model.n_equations,
+        rayon::current_num_threads()
+    );
+    let mut state = DriverState::new(vec![pb.fraction_max; n], 1.0);
+    let mut logs: Vec<IterationLog> = Vec::new();
+    let (mut ratios, mut references) = (Vec::new(), Vec::new());
+    // Σ design-iteration time and Σ (iterations × reference) over the chunks
+    let (mut spent, mut equivalent) = (0.0, 0.0);
+    let (mut ref_assembly, mut ref_numeric, mut ref_solve) = (Vec::new(), Vec::new(), Vec::new());
+    let t0 = Instant::now();
+    let stop = loop {
+        settings.max_iterations = (state.iteration + 10).min(opt.max_iterations);
+        let first = logs.len();
+        let stop = driver::optimise(&mut pb, &settings, &mut state, &mut |log, _| {
+            logs.push(log.clone());
+            true
+        })?;
+        let chunk = &logs[first..];
+        // one Newton iteration at the current equilibrium (the factorisation held already)
+        if let (Some(ws), Some(il)) = (&state.warm_start, &state.prev_illumination) {
+            let scales = pb.model.element_scales(il, 1.0);
+            let mut best = f64::INFINITY;
+            for _ in 0..3 {
+                let t = Instant::now();
+                let ev = pb
+                    .newton
+                    .assembler
+                    .evaluate(&pb.model, ws, &scales, 1.0, true);
+                let ta = t.elapsed().as_secs_f64();
+                pb.newton.linear.factorize_tangent(&pb.newton.assembler)?;
+                let tf = t.elapsed().as_secs_f64();
+                let mut b: Vec<f64> = ev.residual.iter().map(|r| -r).collect();
+                pb.newton.linear.solve(&mut b)?;
+                let ts = t.elapsed().as_secs_f64();
+                ref_assembly.push(ta);
+                ref_numeric.push(tf - ta);
+                ref_solve.push(ts - tf);
+                best = best.min(ts);
+            }
+            references.push(best);
+            if !chunk.is_empty() {
+                let mean = chunk.iter().map(|l| l.seconds).sum::<f64>() / chunk.len() as f64;
+                ratios.push(mean / best);
+                spent += mean * chunk.len() as f64;
+                equivalent += best * chunk.len() as f64;
+            }
+        }
+        if !matches!(stop, StopReason::MaxIterations) || state.iteration >= opt.max_iterations {
+            break stop;
+        }
+    };
+    let total = t0.elapsed().as_secs_f64();
+
+    // the filter's products, as one evaluation does them (apply, then three transposes)
+    let mut tf = Vec::new();
+    let mut tmp = vec![0.0; n];
+    let mut out = vec![0.0; n];
+    for _ in 0..21 {
+        let t = Instant::now();
+        pb.filter.apply(&state.rho, &mut tmp);
+        for _ in 0..3 {
+            pb.filter.apply_transpose(&tmp, &mut out);
+        }
+        tf.push(t.elapsed().as_secs_f64());
+    }
+    let filter = median(tf);
+
+    let iters = logs.len() as f64;
+    let sum = |f: fn(&IterationLog) -> f64| logs.iter().map(f).sum::<f64>();
+    let design_it = sum(|l| l.seconds) / iters;
+    let (fem, adjoint, update) = (sum(|l| l.fem_s), sum(|l| l.adjoint_s), sum(|l| l.update_s));
+    let lt = pb.newton.linear.timings;
+    // the reference measurements above are in the linear solver's totals: take them out
+    let nref = ref_numeric.len();
+    let numeric = lt.numeric.as_secs_f64() - ref_numeric.iter().sum::<f64>();
+    let solves = lt.solve.as_secs_f64() - ref_solve.iter().sum::<f64>();
+    let assembly = pb.newton.total_assembly.as_secs_f64();
+    let ms = |s: f64| s * 1e3;
+    let per = |s: f64| ms(s / iters);
+    println!(
+        "stop: {stop:?} after {} iterations, {total:.1} s in all",
+        logs.len()
+    );
+    println!(
+        "Newton iteration of this mesh: {:.2} ms (median over {} chunks of the fastest of 3; \
+         medians of all {}: assembly {:.2}, numeric factorisation {:.2}, solve {:.2})",
+        ms(median(references.clone())),
+        references.len(),
+        nref,
+        ms(median(ref_assembly)),
+        ms(median(ref_numeric)),
+        ms(median(ref_solve))
+    );
+    println!(
+        "design iteration: {:.2} ms = equilibrium {:.2} + adjoint {:.2} + update {:.2}",
+        ms(design_it),
+        per(fem),
+        per(adjoint),
+        per(update)
+    );
+    println!(
+        "  equilibrium: {:.2} Newton iterations, {:.2} factorisations, {:.2} solves (adjoint \
+         included); assembly {:.2} ms, numeric factorisation {:.2} ms, solves {:.2} ms",
+        pb.newton.total_iterations as f64 / iters,
+        (lt.factorisations - nref) as f64 / iters,
+        (lt.solves - nref) as f64 / iters,
+        per(assembly),
+        per(numeric),
+        per(solves)
+    );
+    println!(
+        "  filter (in equilibrium and adjoint): {:.3} ms ({:.2} %)",
+        ms(filter),
+        100.0 * filter / design_it
+    );
+    println!(
+        "update share: {:.1} % (target <= 25 %)",
+        100.0 * update / (iters * design_it)
+    );
+    println!(
+        "design iteration / Newton iteration: {:.2} on average (target <= 4); per chunk of 10: \
+         median {:.2}, {}",
+        spent / equivalent,
+        median(ratios.clone()),
+        ratios
+            .iter()
+            .map(|r| format!("{r:.2}"))
+            .collect::<Vec<_>>()
+            .join(" ")
+    );
+    Ok(())
+}
