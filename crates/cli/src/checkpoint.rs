@@ -18,6 +18,7 @@ use std::path::Path;
 
 use anyhow::{anyhow, Context};
 use lce_fem::model::ShellState;
+use lce_fem::solver::PredictorMemory;
 use lce_opt::driver::{BestDesign, DriverState, IterationLog};
 use lce_opt::mma::{MmaMultipliers, MmaState};
 use nalgebra::{Matrix3, Vector3};
@@ -210,6 +211,8 @@ pub fn write(
             "objective_scale": state.objective_scale,
             "warm_start": state.warm_start.as_ref().map(state_json),
             "prev_illumination": state.prev_illumination.as_deref().map(vec),
+            "predictor_memory": state.predictor_memory.as_ref().map(|m| json!({
+                "correction": vec(&m.correction), "step_norm": m.step_norm})),
             "best": state.best.as_ref().map(|b| json!({"iteration": b.iteration, "rho": vec(&b.rho),
                                                         "objective": num(b.objective), "violation": num(b.violation)})),
         },
@@ -316,6 +319,14 @@ fn parse(v: &Value) -> anyhow::Result<Checkpoint> {
             None
         } else {
             Some(get_v(d, "prev_illumination")?)
+        },
+        // absent in checkpoints written before the second-order predictor
+        predictor_memory: match d.get("predictor_memory") {
+            None | Some(Value::Null) => None,
+            Some(m) => Some(PredictorMemory {
+                correction: get_v(m, "correction")?,
+                step_norm: get_f(m, "step_norm")?,
+            }),
         },
         // absent in checkpoints written before the best design was kept
         best: match d.get("best") {

@@ -531,7 +531,11 @@ fn run_path(mut r: PathRun<'_>) -> Result<u8, CommandError> {
             }
             None => {
                 let prev = progress.finished.last().zip(previous_state.take());
-                (start_of_target(prev, n, r.pb.fraction_max), Vec::new())
+                let s = start_of_target(prev, n, r.pb.fraction_max);
+                // the Newton state a target starts with (the previous target's equilibrium
+                // tangent, no predictor memory), as a run resumed here rebuilds it
+                driver::restore_factorisation(r.pb, &s).map_err(failed)?;
+                (s, Vec::new())
             }
         };
         let anchor = progress.finished.last().map(|f| &f.rho);

@@ -81,6 +81,24 @@ pub struct Equilibrium {
     pub time_assembly: Duration,
 }
 
+/// What the last warm start learned about its predictor's error, for the next one
+/// (docs/theory.md §6): the part of the converged state that the first-order predictor
+/// missed, Σ of the Newton corrections after it (plus the part of this memory that was
+/// applied), and the norm of the predictor step that missed it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PredictorMemory {
+    pub correction: Vec<f64>,
+    pub step_norm: f64,
+}
+
+/// Residual norms after the last warm start's predictor, relative to the reference force:
+/// the first-order step alone, and with the remembered second-order correction added.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PredictorCheck {
+    pub first_order: f64,
+    pub corrected: f64,
+}
+
 /// Residual norm.
 fn norm(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
@@ -104,6 +122,11 @@ pub struct Newton {
     /// tangent instead of one carrying the not-yet-relaxed eigenstress of the new pattern.
     pub reuse_factorisation: bool,
     reuse_first: bool,
+    /// The second-order part of the last warm start's predictor (None before the first warm
+    /// start, after a cold solve, or when restored from a checkpoint without it).
+    pub predictor_memory: Option<PredictorMemory>,
+    /// Both candidate predictor residuals of the last warm start, if it had a memory.
+    pub last_predictor: Option<PredictorCheck>,
     /// Element forces at the reference state under unit actuation, f_t(X, 1): the force
     /// there is linear in the actuation scale, f_t(X, s) = s f_t(X, 1), so `reference_force`
     /// needs no assembly once these are known.
@@ -158,6 +181,8 @@ impl Newton {
             noise_floor: 4.0 * f64::EPSILON * xmax.max(model.mesh.element_size) * kscale,
             reuse_factorisation: false,
             reuse_first: false,
+            predictor_memory: None,
+            last_predictor: None,
             unit_reference_forces: unit_reference_forces(model),
         }
     }
@@ -229,6 +254,7 @@ impl Newton {
                 });
             }
         }
+        self.predictor_memory = None;
         self.load_stepping(model, illumination, f_ref, log)
     }
 
@@ -341,6 +367,9 @@ impl Newton {
         let reference = (f_ref * lambda).max(1e-300);
         let mut residuals = Vec::new();
         let mut energy0 = None;
+        // a warm start learns its predictor's second-order error for the next one
+        let warm = self.reuse_first;
+        let mut learned: Option<PredictorMemory> = None;
         for it in 0..=s.max_iterations {
             let t = Instant::now();
             let reuse_first = std::mem::take(&mut self.reuse_first);
@@ -394,6 +423,9 @@ impl Newton {
             let e0 = *energy0.get_or_insert(e);
             let energy_ok = e <= s.tolerance * e0;
             if small && fresh_tangent && (it == 0 || energy_ok || rn <= self.noise_floor) {
+                if warm {
+                    self.predictor_memory = learned;
+                }
                 return Ok((true, residuals));
             }
             if it == s.max_iterations {
@@ -409,9 +441,79 @@ impl Newton {
             if use_line_search {
                 trial = self.line_search(model, state, &delta, &ev.residual, &scales, lambda);
             }
+            if warm && it == 0 {
+                let t = Instant::now();
+                let (chosen, applied) =
+                    self.second_order_predictor(model, trial, &delta, &scales, lambda, reference);
+                self.time_assembly += t.elapsed();
+                self.total_assembly += t.elapsed();
+                trial = chosen;
+                learned = Some(PredictorMemory {
+                    correction: applied,
+                    step_norm: norm(&delta),
+                });
+            } else if let Some(m) = learned.as_mut() {
+                for (a, d) in m.correction.iter_mut().zip(&delta) {
+                    *a += d;
+                }
+            }
             *state = trial;
         }
+        if warm {
+            self.predictor_memory = None;
+        }
         Ok((false, residuals))
+    }
+
+    /// The second-order predictor of a warm start (docs/theory.md §6). The first-order
+    /// predictor u₀ + d (d = −K₀⁻¹ r(u₀), K₀ the previous design's tangent) misses the
+    /// equilibrium by a term quadratic in the design change. The last warm start measured
+    /// that term as the sum e of its Newton corrections; with a step of similar direction or
+    /// its reverse (MMA steps either continue or oscillate) the new term is about
+    /// c e, c = (|d|/|d_prev|)². Both u₀ + d and u₀ + d + c e are evaluated (two
+    /// residual-only assemblies) and the one with the smaller residual is kept. Returns
+    /// the chosen state and the part of the memory it applied (zero or c e).
+    fn second_order_predictor(
+        &mut self,
+        model: &ShellModel,
+        first_order: ShellState,
+        delta: &[f64],
+        scales: &[f64],
+        lambda: f64,
+        reference: f64,
+    ) -> (ShellState, Vec<f64>) {
+        self.last_predictor = None;
+        let zero = vec![0.0; delta.len()];
+        let Some(m) = self.predictor_memory.take() else {
+            return (first_order, zero);
+        };
+        if m.correction.len() != delta.len() || m.step_norm.is_nan() || m.step_norm <= 0.0 {
+            return (first_order, zero);
+        }
+        let c = (norm(delta) / m.step_norm).powi(2);
+        let mut corrected = first_order.clone();
+        corrected.apply_increment(model, &m.correction, c);
+        let ra = norm(
+            &self
+                .assembler
+                .evaluate(model, &first_order, scales, lambda, false)
+                .residual,
+        );
+        let rb = norm(
+            &self
+                .assembler
+                .evaluate(model, &corrected, scales, lambda, false)
+                .residual,
+        );
+        self.last_predictor = Some(PredictorCheck {
+            first_order: ra / reference,
+            corrected: rb / reference,
+        });
+        if rb < ra {
+            (corrected, m.correction.iter().map(|v| c * v).collect())
+        } else {
+            (first_order, zero)
+        }
     }
 
     /// Line search on the directional residual s(α) = Δ·r(u + αΔ) (Crisfield 1991, §9.3):

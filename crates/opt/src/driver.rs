@@ -6,7 +6,7 @@
 use std::time::Instant;
 
 use lce_fem::model::ShellState;
-use lce_fem::solver::SolveStatus;
+use lce_fem::solver::{PredictorMemory, SolveStatus};
 use lce_fem::FemError;
 
 use crate::mma::{MmaSettings, MmaState};
@@ -90,6 +90,8 @@ pub struct DriverState {
     /// Illumination of the design whose equilibrium is `warm_start` (its tangent is the
     /// factorisation the next warm start begins with).
     pub prev_illumination: Option<Vec<f64>>,
+    /// The Newton solver's second-order predictor memory after the last evaluation.
+    pub predictor_memory: Option<PredictorMemory>,
     /// The best design evaluated at the final β (None before the final β is reached).
     pub best: Option<BestDesign>,
 }
@@ -140,17 +142,30 @@ impl DriverState {
             objective_scale: 0.0,
             warm_start: None,
             prev_illumination: None,
+            predictor_memory: None,
             best: None,
         }
     }
 }
 
-/// Rebuild the factorisation a resumed run needs: the tangent at the warm-start state under
-/// its own illumination, exactly as the interrupted run had it (assembly is deterministic).
+/// Rebuild the Newton solver's state a resumed run needs, exactly as the interrupted run had
+/// it: the factorisation of the tangent at the warm-start state under its own illumination
+/// (assembly is deterministic) and the predictor memory.
 pub fn restore_factorisation(
     problem: &mut IlluminationProblem,
     state: &DriverState,
 ) -> Result<(), DriverError> {
+    if let Some(m) = &state.predictor_memory {
+        if m.correction.len() != problem.model.n_equations {
+            return Err(OptError::Configuration(format!(
+                "the predictor memory has {} entries, the model {} equations",
+                m.correction.len(),
+                problem.model.n_equations
+            ))
+            .into());
+        }
+    }
+    problem.newton.predictor_memory = state.predictor_memory.clone();
     if let (Some(ws), Some(il)) = (&state.warm_start, &state.prev_illumination) {
         let scales = problem.model.element_scales(il, 1.0);
         problem
@@ -274,6 +289,7 @@ pub fn optimise(
         }
         state.warm_start = Some(ev.equilibrium.state.clone());
         state.prev_illumination = Some(ev.illumination.clone());
+        state.predictor_memory = problem.newton.predictor_memory.clone();
         if state.objective_scale == 0.0 {
             state.objective_scale = ev.objective.abs().max(1e-12) / 10.0;
         }

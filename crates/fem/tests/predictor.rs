@@ -1,0 +1,125 @@
+//! The second-order predictor of warm-started solves (docs/theory.md §6): on a sequence of
+//! patterns that oscillates about a mean, as MMA's do near an optimum, the remembered
+//! second-order correction cuts the residual after the predictor, the solves need fewer
+//! Newton iterations, and they converge to the same equilibria as cold solves.
+
+use lce_fem::mesh::{CellKind, Mesh};
+use lce_fem::model::{ShellModel, ShellState, Support, SupportKind};
+use lce_fem::section::{Actuation, Material, PenetrationProfile};
+use lce_fem::solver::{Newton, NewtonSettings, SolveStatus};
+
+fn strip() -> ShellModel {
+    let mesh = Mesh::rectangle(30.0, 4.0, 30, 2, CellKind::Tri);
+    let clamp = Support {
+        nodes: mesh.edges["x_min"].clone(),
+        kind: SupportKind::Clamped,
+    };
+    ShellModel::new(
+        mesh,
+        1.0,
+        Material {
+            young: 1.0,
+            poisson: 0.3,
+        },
+        Actuation {
+            strain_parallel: -0.1,
+            strain_perpendicular: 0.0,
+            profile: PenetrationProfile::Exponential {
+                penetration_depth: 0.1,
+            },
+        },
+        0.0,
+        &[clamp],
+        &[],
+    )
+    .unwrap()
+}
+
+/// Pattern k: a lit root band whose edge cells move back and forth (the sign of the
+/// perturbation alternates), like an MMA iterate cycling about its optimum.
+fn pattern(model: &ShellModel, k: usize) -> Vec<f64> {
+    let sign = if k.is_multiple_of(2) { 1.0 } else { -1.0 };
+    model
+        .mesh
+        .cell_centroids()
+        .iter()
+        .map(|c| {
+            let base = if c[0] < 12.0 { 1.0 } else { 0.0 };
+            let wiggle = 0.15 * sign * (-((c[0] - 12.0) / 3.0).powi(2)).exp();
+            (base + wiggle).clamp(0.0, 1.0)
+        })
+        .collect()
+}
+
+fn max_distance(a: &ShellState, b: &ShellState) -> f64 {
+    a.positions
+        .iter()
+        .zip(&b.positions)
+        .map(|(p, q)| (p - q).norm())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn second_order_predictor_cuts_the_predictor_residual_and_iterations() {
+    let model = strip();
+    let settings = NewtonSettings {
+        tolerance: 1e-10,
+        ..Default::default()
+    };
+    let mut newton = Newton::new(&model, settings);
+    let first = newton
+        .solve(&model, &pattern(&model, 0), None, &mut |_| {})
+        .unwrap();
+    assert_eq!(first.status, SolveStatus::Converged);
+    let mut state = first.state;
+    let mut checks = Vec::new();
+    let (mut with_memory, mut without_memory) = (0, 0);
+    for k in 1..8 {
+        let illum = pattern(&model, k);
+        // the same warm start without the memory, on a copy of the solver state
+        let mut plain = Newton::new(&model, settings);
+        plain.linear = std::mem::take(&mut newton.linear);
+        plain.reuse_factorisation = true;
+        let reference = plain
+            .solve(&model, &illum, Some(&state), &mut |_| {})
+            .unwrap();
+        newton.linear = std::mem::take(&mut plain.linear);
+        // restore the factorisation the warm start begins with (the previous equilibrium's)
+        let prev = pattern(&model, k - 1);
+        let scales = model.element_scales(&prev, 1.0);
+        newton
+            .assembler
+            .evaluate(&model, &state, &scales, 1.0, true);
+        newton.linear.factorize_tangent(&newton.assembler).unwrap();
+        newton.reuse_factorisation = true;
+        let eq = newton
+            .solve(&model, &illum, Some(&state), &mut |_| {})
+            .unwrap();
+        assert_eq!(eq.status, SolveStatus::Converged);
+        assert_eq!(eq.load_steps, 1, "the warm start must not fall back");
+        // the same equilibrium as without the memory and as a cold solve
+        let cold = Newton::new(&model, settings)
+            .solve(&model, &illum, None, &mut |_| {})
+            .unwrap();
+        let d_ref = max_distance(&eq.state, &reference.state);
+        let d_cold = max_distance(&eq.state, &cold.state);
+        assert!(d_ref < 1e-6 && d_cold < 1e-6, "{d_ref:e} {d_cold:e}");
+        if k >= 2 {
+            let c = newton
+                .last_predictor
+                .expect("a memory from the previous solve");
+            checks.push((c.first_order, c.corrected));
+            with_memory += eq.iterations;
+            without_memory += reference.iterations;
+        }
+        state = eq.state;
+    }
+    eprintln!(
+        "predictor residuals (first order, corrected): {checks:?}; Newton iterations \
+         {with_memory} with the memory, {without_memory} without"
+    );
+    for (a, b) in &checks {
+        assert!(b < &(0.5 * a), "corrected {b:e} against first order {a:e}");
+    }
+    assert!(with_memory < without_memory);
+}
