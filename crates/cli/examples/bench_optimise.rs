@@ -24,8 +24,8 @@ use std::time::Instant;
 
 use lce_design::design;
 use lce_design::gradcheck::problem;
-use lce_design::optimise::continuation;
-use lce_opt::driver::{self, DriverSettings, DriverState, IterationLog, Method, StopReason};
+use lce_design::optimise::driver_settings;
+use lce_opt::driver::{self, DriverState, IterationLog, StopReason};
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
@@ -61,17 +61,7 @@ fn main() -> anyhow::Result<()> {
         .ok_or_else(|| anyhow::anyhow!("{}: no optimizer", path.display()))?;
     let beta_max = d.filter.as_ref().map_or(16.0, |f| f.projection.beta_max);
     let mut pb = problem(&path, &d, 1.0).map_err(|e| e.error)?;
-    let mut settings = DriverSettings {
-        method: match opt.method {
-            design::OptimizerMethod::Mma => Method::Mma,
-            design::OptimizerMethod::Oc => Method::Oc,
-        },
-        max_iterations: 0,
-        tolerance: opt.tolerance,
-        move_limit: opt.move_limit,
-        asy_init: 0.5,
-        continuation: continuation(beta_max, opt.max_iterations),
-    };
+    let mut settings = driver_settings(&opt, beta_max);
     let n = pb.model.n_cells();
     println!(
         "{} (refine {refine}): {n} cells, {} equations, {} threads",

@@ -38,6 +38,22 @@ pub fn continuation(beta_max: f64, max_iterations: usize) -> Continuation {
     }
 }
 
+/// The driver settings `optimise` runs a design's `optimizer` block with (β continuation
+/// up to `beta_max`, Svanberg's initial asymptotes).
+pub fn driver_settings(opt: &design::Optimizer, beta_max: f64) -> DriverSettings {
+    DriverSettings {
+        method: match opt.method {
+            OptimizerMethod::Mma => Method::Mma,
+            OptimizerMethod::Oc => Method::Oc,
+        },
+        max_iterations: opt.max_iterations,
+        tolerance: opt.tolerance,
+        move_limit: opt.move_limit,
+        asy_init: 0.5,
+        continuation: continuation(beta_max, opt.max_iterations),
+    }
+}
+
 /// Command-line options of `optimise`.
 pub struct OptimiseArgs {
     pub design: Option<PathBuf>,
@@ -124,17 +140,7 @@ pub fn run(args: OptimiseArgs) -> Result<u8, CommandError> {
             .with_context(|| format!("writing {}", dir.join("design.json").display()))
             .map_err(failed)?;
     }
-    let settings = DriverSettings {
-        method: match opt.method {
-            OptimizerMethod::Mma => Method::Mma,
-            OptimizerMethod::Oc => Method::Oc,
-        },
-        max_iterations: opt.max_iterations,
-        tolerance: opt.tolerance,
-        move_limit: opt.move_limit,
-        asy_init: 0.5,
-        continuation: continuation(beta_max, opt.max_iterations),
-    };
+    let settings = driver_settings(&opt, beta_max);
     let n = pb.model.n_cells();
     let path_targets = match &d.objective {
         Some(design::Objective::Path { targets, .. }) => Some(targets.as_slice()),

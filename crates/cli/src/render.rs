@@ -1684,6 +1684,14 @@ mod tests {
         (w, h)
     }
 
+    /// The triangles of `mesh()` as plan-view polygons.
+    fn mesh_polygons() -> Vec<Vec<[f64; 2]>> {
+        let (nodes, tris, _) = mesh();
+        tris.iter()
+            .map(|t| t.iter().map(|&i| [nodes[i][0], nodes[i][1]]).collect())
+            .collect()
+    }
+
     /// 2 x 2 cells of a 2 x 1 rectangle, split into triangles: nodes, triangles, outline.
     #[allow(clippy::type_complexity)]
     fn mesh() -> (Vec<[f64; 3]>, Vec<[usize; 3]>, Vec<[usize; 2]>) {
@@ -1784,11 +1792,7 @@ mod tests {
     #[test]
     fn pattern_png_sizes() {
         let dir = temp_dir("pattern");
-        let (nodes, tris, _) = mesh();
-        let polys: Vec<Vec<[f64; 2]>> = tris
-            .iter()
-            .map(|t| t.iter().map(|&i| [nodes[i][0], nodes[i][1]]).collect())
-            .collect();
+        let polys = mesh_polygons();
         let level = vec![1.0, 1.0, 0.0, 0.5, 0.0, 0.0, 1.0, 0.25];
         let path = dir.join("pattern.png");
         pattern_png(
@@ -1841,11 +1845,7 @@ mod tests {
     #[test]
     fn report_and_mask_sizes_and_resolution() {
         let dir = temp_dir("print");
-        let (nodes, tris, _) = mesh();
-        let polys: Vec<Vec<[f64; 2]>> = tris
-            .iter()
-            .map(|t| t.iter().map(|&i| [nodes[i][0], nodes[i][1]]).collect())
-            .collect();
+        let polys = mesh_polygons();
         let level = vec![1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0];
         let bounds = [0.0, 0.0, 2.0, 1.0];
         // report: 160 mm at the dpi, the height from the layout, the dpi in pHYs

@@ -343,6 +343,13 @@ impl Newton {
         })
     }
 
+    /// Add the assembly time since `t` to this solve's and to the running total.
+    fn count_assembly(&mut self, t: Instant) {
+        let dt = t.elapsed();
+        self.time_assembly += dt;
+        self.total_assembly += dt;
+    }
+
     /// Newton iterations at fixed load factor `lambda`; the state is updated in place.
     /// Returns whether it converged and the residual norms per iteration. On convergence the
     /// last factorisation is that of the converged state (for adjoint solves).
@@ -385,8 +392,7 @@ impl Newton {
                 }
                 _ => self.assembler.evaluate(model, state, &scales, lambda, true),
             };
-            self.time_assembly += t.elapsed();
-            self.total_assembly += t.elapsed();
+            self.count_assembly(t);
             self.total_iterations += 1;
             let rn = norm(&ev.residual);
             residuals.push(rn);
@@ -445,8 +451,7 @@ impl Newton {
                 let t = Instant::now();
                 let (chosen, applied) =
                     self.second_order_predictor(model, trial, &delta, &scales, lambda, reference);
-                self.time_assembly += t.elapsed();
-                self.total_assembly += t.elapsed();
+                self.count_assembly(t);
                 trial = chosen;
                 learned = Some(PredictorMemory {
                     correction: applied,
@@ -541,8 +546,7 @@ impl Newton {
                 .assembler
                 .evaluate(model, &trial, scales, lambda, false)
                 .residual;
-            self.time_assembly += t.elapsed();
-            self.total_assembly += t.elapsed();
+            self.count_assembly(t);
             let sa = dot(&r);
             if !sa.is_finite() {
                 alpha *= 0.5;
