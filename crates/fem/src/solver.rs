@@ -437,6 +437,12 @@ impl Newton {
             if it == s.max_iterations {
                 return Ok((false, residuals));
             }
+            // a warm start still above its first residual after four full iterations is not
+            // converging: hand over to load stepping instead of using up the iterations
+            if warm && it >= 4 && residuals[1..].iter().all(|r| *r >= residuals[0]) {
+                self.predictor_memory = None;
+                return Ok((false, residuals));
+            }
             // rigid-body mode: a huge correction means the model is not supported
             let dmax = delta.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             if dmax > 1e8 * model.mesh.element_size.max(1.0) {

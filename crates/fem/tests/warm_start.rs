@@ -1,0 +1,131 @@
+//! Warm starts that fail (issue 4, Build 2): a warm start that is not converging hands over
+//! to load stepping from the flat state after a few iterations instead of using up the
+//! iteration limit, and the fallback reaches the same equilibrium as a cold solve.
+
+use lce_fem::mesh::{CellKind, Mesh};
+use lce_fem::model::{ShellModel, Support, SupportKind};
+use lce_fem::section::{Actuation, Material, PenetrationProfile};
+use lce_fem::solver::{Newton, NewtonSettings, SolveStatus, StepLog};
+
+fn strip() -> ShellModel {
+    let mesh = Mesh::rectangle(60.0, 10.0, 60, 4, CellKind::Tri);
+    let clamp = Support {
+        nodes: mesh.edges["x_min"].clone(),
+        kind: SupportKind::Clamped,
+    };
+    ShellModel::new(
+        mesh,
+        1.0,
+        Material {
+            young: 1.0,
+            poisson: 0.3,
+        },
+        Actuation {
+            strain_parallel: -0.1,
+            strain_perpendicular: 0.0,
+            profile: PenetrationProfile::Exponential {
+                penetration_depth: 0.1,
+            },
+        },
+        0.0,
+        &[clamp],
+        &[],
+    )
+    .unwrap()
+}
+
+fn band(model: &ShellModel, from: f64, to: f64) -> Vec<f64> {
+    model
+        .mesh
+        .cell_centroids()
+        .iter()
+        .map(|c| if c[0] >= from && c[0] < to { 1.0 } else { 0.0 })
+        .collect()
+}
+
+fn max_distance(a: &lce_fem::model::ShellState, b: &lce_fem::model::ShellState) -> f64 {
+    a.positions
+        .iter()
+        .zip(&b.positions)
+        .map(|(p, q)| (p - q).norm())
+        .fold(0.0, f64::max)
+}
+
+/// Warm start from the equilibrium of pattern `a` to pattern `b`, as the optimisation driver
+/// does it (predictor with the factorisation held); returns the solve's step logs, its
+/// equilibrium and that of a cold solve of `b`.
+fn warm_then_cold(
+    model: &ShellModel,
+    a: (f64, f64),
+    b: (f64, f64),
+) -> (
+    Vec<StepLog>,
+    lce_fem::solver::Equilibrium,
+    lce_fem::solver::Equilibrium,
+) {
+    let settings = NewtonSettings::default();
+    let mut newton = Newton::new(model, settings);
+    let first = newton
+        .solve(model, &band(model, a.0, a.1), None, &mut |_| {})
+        .unwrap();
+    assert_eq!(first.status, SolveStatus::Converged);
+    newton.reuse_factorisation = true;
+    let mut logs = Vec::new();
+    let warm = newton
+        .solve(
+            model,
+            &band(model, b.0, b.1),
+            Some(&first.state),
+            &mut |s| logs.push(s.clone()),
+        )
+        .unwrap();
+    let cold = Newton::new(model, settings)
+        .solve(model, &band(model, b.0, b.1), None, &mut |_| {})
+        .unwrap();
+    (logs, warm, cold)
+}
+
+#[test]
+fn a_diverging_warm_start_hands_over_to_load_stepping_early() {
+    let model = strip();
+    // from the fully lit strip (rolled up more than once) to a lit tip half: the full-load
+    // Newton iteration from the rolled state does not converge (without the early hand-over
+    // it used all 25 iterations and failed)
+    let (logs, warm, cold) = warm_then_cold(&model, (0.0, 60.0), (30.0, 60.0));
+    eprintln!(
+        "first attempt: {} iterations, converged {}; then {} load steps",
+        logs[0].residuals.len(),
+        logs[0].converged,
+        logs.len() - 1
+    );
+    assert!(!logs[0].converged);
+    assert!(logs[0].residuals.len() <= 5, "{:?}", logs[0].residuals);
+    assert!(
+        logs.len() > 1,
+        "no load stepping after the failed warm start"
+    );
+    assert_eq!(warm.status, SolveStatus::Converged);
+    let d = max_distance(&warm.state, &cold.state);
+    assert!(d <= 1e-6, "fallback and cold solve differ by {d:e}");
+}
+
+#[test]
+fn a_slow_but_converging_warm_start_is_kept() {
+    let model = strip();
+    // a large pattern change whose warm start converges in 11 iterations, its first three
+    // residuals above the starting one and the fourth below it: the hand-over rule (still
+    // above after four) must leave it alone, a rule of three would have cut it off
+    let (logs, warm, cold) = warm_then_cold(&model, (20.0, 60.0), (0.0, 30.0));
+    eprintln!(
+        "warm start: {} iterations, converged {}: {:?}",
+        logs[0].residuals.len(),
+        logs[0].converged,
+        logs[0].residuals
+    );
+    assert!(logs[0].converged && logs.len() == 1);
+    let r = &logs[0].residuals;
+    assert!(r.len() > 5);
+    assert!(r[1..4].iter().all(|v| *v >= r[0]), "not a near miss: {r:?}");
+    let d = max_distance(&warm.state, &cold.state);
+    assert!(d <= 1e-6, "warm and cold solve differ by {d:e}");
+}
