@@ -170,17 +170,17 @@ impl CorotationalTriangle {
         want_tangent: bool,
     ) -> ElementResponse {
         let k = self.kinematics(x, r);
-        let fbar = self.stiffness * k.d - self.eigen_force * s;
-        let energy = 0.5 * k.d.dot(&(self.stiffness * k.d)) - s * k.d.dot(&self.eigen_force)
-            + s * s * self.eigen_energy;
+        let kd = self.stiffness * k.d;
+        let fbar = kd - self.eigen_force * s;
+        let energy =
+            0.5 * k.d.dot(&kd) - s * k.d.dot(&self.eigen_force) + s * s * self.eigen_energy;
         // f' = Hᵀ f̄
         let mut fp = fbar;
         for i in 0..3 {
             let m = k.h[i].transpose() * fbar.fixed_rows::<3>(6 * i + 3);
             fp.fixed_rows_mut::<3>(6 * i + 3).copy_from(&m);
         }
-        let p = projector(&k.xbar, &k.g);
-        let fe = p.transpose() * fp;
+        let fe = project_transpose(&k.xbar, &k.g, &fp);
         let mut force = Vec18::zeros();
         for b in 0..6 {
             force
@@ -194,6 +194,7 @@ impl CorotationalTriangle {
                 tangent: None,
             };
         }
+        let p = projector(&k.xbar, &k.g);
         // B = H P
         let mut bm = p;
         for i in 0..3 {
@@ -256,7 +257,7 @@ impl CorotationalTriangle {
             let m = k.h[i].transpose() * fp.fixed_rows::<3>(6 * i + 3);
             fp.fixed_rows_mut::<3>(6 * i + 3).copy_from(&m);
         }
-        let fe = projector(&k.xbar, &k.g).transpose() * fp;
+        let fe = project_transpose(&k.xbar, &k.g, &fp);
         let mut out = Vec18::zeros();
         for b in 0..6 {
             out.fixed_rows_mut::<3>(3 * b)
@@ -389,6 +390,25 @@ fn projector(xb: &[Vector3<f64>; 3], g: &Mat3x18) -> Mat18 {
     p
 }
 
+/// Pᵀ f without forming P (the force path): Pᵀ f = f − t̄ + Gᵀ w, with t̄ the mean of the
+/// three nodal translation blocks of f (in every translation block) and
+/// w = −Σ_i (x̄_i × f_t,i + f_θ,i), the moment about the centroid the projector removes.
+fn project_transpose(xb: &[Vector3<f64>; 3], g: &Mat3x18, f: &Vec18) -> Vec18 {
+    let mut mean = Vector3::zeros();
+    let mut w = Vector3::zeros();
+    for i in 0..3 {
+        let ft = f.fixed_rows::<3>(6 * i).into_owned();
+        mean += ft / 3.0;
+        w -= xb[i].cross(&ft) + f.fixed_rows::<3>(6 * i + 3);
+    }
+    let mut out = f + g.transpose() * w;
+    for i in 0..3 {
+        let mut t = out.fixed_rows_mut::<3>(6 * i);
+        t -= mean;
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -448,6 +468,22 @@ mod tests {
             r[i] = big * exp_so3(&rot);
         }
         (x0, x, r)
+    }
+
+    #[test]
+    fn projector_transpose_product_matches_the_matrix() {
+        let mut rng = rand::rngs::StdRng::seed_from_u64(11);
+        let (x0, x, r) = deformed_state(&mut rng);
+        let el = synthetic(x0, &mut rng);
+        let k = el.kinematics(&x, &r);
+        let f = Vec18::from_fn(|_, _| rng.random_range(-1.0..1.0));
+        let by_matrix = projector(&k.xbar, &k.g).transpose() * f;
+        let direct = project_transpose(&k.xbar, &k.g, &f);
+        assert!(
+            (by_matrix - direct).norm() <= 1e-14 * by_matrix.norm(),
+            "{:e}",
+            (by_matrix - direct).norm()
+        );
     }
 
     #[test]
