@@ -75,6 +75,7 @@ fn main() -> anyhow::Result<()> {
     // Σ design-iteration time and Σ (iterations × reference) over the chunks
     let (mut spent, mut equivalent) = (0.0, 0.0);
     let (mut ref_assembly, mut ref_numeric, mut ref_solve) = (Vec::new(), Vec::new(), Vec::new());
+    let mut ref_residual = Vec::new();
     let t0 = Instant::now();
     let stop = loop {
         settings.max_iterations = (state.iteration + 10).min(opt.max_iterations);
@@ -106,6 +107,13 @@ fn main() -> anyhow::Result<()> {
                 best = best.min(ts);
             }
             references.push(best);
+            for _ in 0..3 {
+                let t = Instant::now();
+                pb.newton
+                    .assembler
+                    .evaluate(&pb.model, ws, &scales, 1.0, false);
+                ref_residual.push(t.elapsed().as_secs_f64());
+            }
             if !chunk.is_empty() {
                 let mean = chunk.iter().map(|l| l.seconds).sum::<f64>() / chunk.len() as f64;
                 ratios.push(mean / best);
@@ -151,13 +159,15 @@ fn main() -> anyhow::Result<()> {
     );
     println!(
         "Newton iteration of this mesh: {:.2} ms (median over {} chunks of the fastest of 3; \
-         medians of all {}: assembly {:.2}, numeric factorisation {:.2}, solve {:.2})",
+         medians of all {}: assembly {:.2}, numeric factorisation {:.2}, solve {:.2}; \
+         residual-only assembly {:.2})",
         ms(median(references.clone())),
         references.len(),
         nref,
         ms(median(ref_assembly)),
         ms(median(ref_numeric)),
-        ms(median(ref_solve))
+        ms(median(ref_solve)),
+        ms(median(ref_residual))
     );
     println!(
         "design iteration: {:.2} ms = equilibrium {:.2} + adjoint {:.2} + update {:.2}",
@@ -167,8 +177,9 @@ fn main() -> anyhow::Result<()> {
         per(update)
     );
     println!(
-        "  equilibrium: {:.2} Newton iterations, {:.2} factorisations, {:.2} solves (adjoint \
-         included); assembly {:.2} ms, numeric factorisation {:.2} ms, solves {:.2} ms",
+        "  equilibrium: {:.2} Newton iterations, {:.2} \
+         factorisations, {:.2} solves (adjoint included); assembly {:.2} ms, numeric \
+         factorisation {:.2} ms, solves {:.2} ms",
         pb.newton.total_iterations as f64 / iters,
         (lt.factorisations - nref) as f64 / iters,
         (lt.solves - nref) as f64 / iters,
