@@ -1,38 +1,15 @@
 //! Adjoint gradient of a probe position objective with respect to the illumination levels,
 //! against central finite differences of converged equilibria (issue 3, Build 1).
 
-use lce_fem::mesh::{CellKind, Mesh};
-use lce_fem::model::{ShellModel, ShellState, Support, SupportKind};
-use lce_fem::section::{Actuation, Material, PenetrationProfile};
+mod common;
+
+use lce_fem::model::{ShellModel, ShellState};
 use lce_fem::sensitivity::{add_node_translation_gradient, illumination_gradient};
 use lce_fem::solver::{Newton, NewtonSettings, SolveStatus};
 use rand::{Rng, SeedableRng};
 
 fn strip(nx: usize, ny: usize, width: f64) -> ShellModel {
-    let mesh = Mesh::rectangle(20.0, width, nx, ny, CellKind::Tri);
-    let clamp = Support {
-        nodes: mesh.edges["x_min"].clone(),
-        kind: SupportKind::Clamped,
-    };
-    ShellModel::new(
-        mesh,
-        1.0,
-        Material {
-            young: 1.0,
-            poisson: 0.3,
-        },
-        Actuation {
-            strain_parallel: -0.05,
-            strain_perpendicular: 0.01,
-            profile: PenetrationProfile::Exponential {
-                penetration_depth: 0.1,
-            },
-        },
-        10.0,
-        &[clamp],
-        &[],
-    )
-    .unwrap()
+    common::clamped_strip((20.0, width), (nx, ny), (-0.05, 0.01), 10.0)
 }
 
 fn settings() -> NewtonSettings {

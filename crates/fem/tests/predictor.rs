@@ -3,36 +3,13 @@
 //! second-order correction cuts the residual after the predictor, the solves need fewer
 //! Newton iterations, and they converge to the same equilibria as cold solves.
 
-use lce_fem::mesh::{CellKind, Mesh};
-use lce_fem::model::{ShellModel, ShellState, Support, SupportKind};
-use lce_fem::section::{Actuation, Material, PenetrationProfile};
+mod common;
+
+use lce_fem::model::{ShellModel, ShellState};
 use lce_fem::solver::{Newton, NewtonSettings, SolveStatus};
 
 fn strip() -> ShellModel {
-    let mesh = Mesh::rectangle(30.0, 4.0, 30, 2, CellKind::Tri);
-    let clamp = Support {
-        nodes: mesh.edges["x_min"].clone(),
-        kind: SupportKind::Clamped,
-    };
-    ShellModel::new(
-        mesh,
-        1.0,
-        Material {
-            young: 1.0,
-            poisson: 0.3,
-        },
-        Actuation {
-            strain_parallel: -0.1,
-            strain_perpendicular: 0.0,
-            profile: PenetrationProfile::Exponential {
-                penetration_depth: 0.1,
-            },
-        },
-        0.0,
-        &[clamp],
-        &[],
-    )
-    .unwrap()
+    common::clamped_strip((30.0, 4.0), (30, 2), (-0.1, 0.0), 0.0)
 }
 
 /// Pattern k: a lit root band whose edge cells move back and forth (the sign of the

@@ -2,36 +2,13 @@
 //! to load stepping from the flat state after a few iterations instead of using up the
 //! iteration limit, and the fallback reaches the same equilibrium as a cold solve.
 
-use lce_fem::mesh::{CellKind, Mesh};
-use lce_fem::model::{ShellModel, Support, SupportKind};
-use lce_fem::section::{Actuation, Material, PenetrationProfile};
+mod common;
+
+use lce_fem::model::ShellModel;
 use lce_fem::solver::{Newton, NewtonSettings, SolveStatus, StepLog};
 
 fn strip() -> ShellModel {
-    let mesh = Mesh::rectangle(60.0, 10.0, 60, 4, CellKind::Tri);
-    let clamp = Support {
-        nodes: mesh.edges["x_min"].clone(),
-        kind: SupportKind::Clamped,
-    };
-    ShellModel::new(
-        mesh,
-        1.0,
-        Material {
-            young: 1.0,
-            poisson: 0.3,
-        },
-        Actuation {
-            strain_parallel: -0.1,
-            strain_perpendicular: 0.0,
-            profile: PenetrationProfile::Exponential {
-                penetration_depth: 0.1,
-            },
-        },
-        0.0,
-        &[clamp],
-        &[],
-    )
-    .unwrap()
+    common::clamped_strip((60.0, 10.0), (60, 4), (-0.1, 0.0), 0.0)
 }
 
 fn band(model: &ShellModel, from: f64, to: f64) -> Vec<f64> {
