@@ -1,8 +1,8 @@
 //! End-to-end: broken design files give exit status 2 and a message that names the file and
 //! the field, never a panic (issue 2, Must show e).
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common;
+use common::{run, scratch};
 
 const GOOD: &str = r#"{
   "name": "good",
@@ -17,30 +17,10 @@ const GOOD: &str = r#"{
   "illumination": {"kind": "uniform", "level": 1.0}
 }"#;
 
-fn bin() -> &'static str {
-    env!("CARGO_BIN_EXE_lce-design")
-}
-
-fn scratch(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("lce-bad-{}-{tag}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
 /// Replace `from` by `to` in the good design (the edit must apply).
 fn edited(from: &str, to: &str) -> String {
     assert!(GOOD.contains(from), "edit does not apply: {from}");
     GOOD.replacen(from, to, 1)
-}
-
-fn run(args: &[&str]) -> (i32, String) {
-    let out = Command::new(bin()).args(args).output().unwrap();
-    let text = format!(
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    (out.status.code().unwrap_or(-1), text)
 }
 
 #[test]

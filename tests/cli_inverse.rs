@@ -3,8 +3,10 @@
 //! points, R² is reported; bad sweep files and unreachable targets exit 2 before anything is
 //! optimised or solved; `--refine` writes its columns and folders.
 
+mod common;
+use common::run;
+
 use std::path::Path;
-use std::process::Command;
 
 const BASE: &str = r#"{"name": "swsmall", "geometry": {"kind": "rectangle", "length": 30.0, "width": 4.0, "thickness": 1.0},
  "mesh": {"nx": 30, "ny": 2, "element": "tri"}, "material": {"young": 1.0, "poisson": 0.3},
@@ -13,17 +15,6 @@ const BASE: &str = r#"{"name": "swsmall", "geometry": {"kind": "rectangle", "len
  "objective": {"kind": "position", "probe": "tip", "target": [24.0, 2.0, 14.0]},
  "constraints": {"illuminated_fraction_max": 0.5}, "filter": {"radius": 1.2, "projection": {"eta": 0.5, "beta_max": 8.0}},
  "optimizer": {"method": "mma", "max_iterations": 60, "tolerance": 1e-5, "move_limit": 0.2}}"#;
-
-fn run(args: &[&str]) -> (i32, String) {
-    let o = Command::new(env!("CARGO_BIN_EXE_lce-design"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        o.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-    )
-}
 
 /// Least squares by the normal equations (AᵀA) c = Aᵀy with Gaussian elimination: an
 /// independent route from the tool's QR.

@@ -3,17 +3,8 @@
 //! analysis, reaches within 2% of L of the wanted position, and after `--refine 20` within
 //! 0.5%. One fit and one lookup run serve both checks (the fit is most of the time).
 
-use std::process::Command;
-
-fn run(args: &[&str]) -> String {
-    let o = Command::new(env!("CARGO_BIN_EXE_lce-design"))
-        .args(args)
-        .output()
-        .unwrap();
-    let msg = String::from_utf8_lossy(&o.stderr).into_owned();
-    assert!(o.status.success(), "{msg}");
-    msg
-}
+mod common;
+use common::run_ok as run;
 
 fn dist(a: &[f64], b: &[f64]) -> f64 {
     a.iter()

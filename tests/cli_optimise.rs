@@ -2,8 +2,10 @@
 //! single-band pattern of area fraction S, computed by `simulate`, given as the target of
 //! `optimise`, is reached; every output file is written and follows SPEC §4.
 
+mod common;
+use common::{json, run};
+
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 const L: f64 = 30.0;
 
@@ -21,25 +23,6 @@ fn design(illumination: &str, extra: &str) -> String {
   "illumination": {illumination}{extra}
 }}"#
     )
-}
-
-fn run(args: &[&str]) -> (i32, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_lce-design"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        format!(
-            "{}{}",
-            String::from_utf8_lossy(&out.stdout),
-            String::from_utf8_lossy(&out.stderr)
-        ),
-    )
-}
-
-fn json(p: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
 }
 
 fn png_size(p: &Path) -> (u32, u32) {

@@ -6,8 +6,10 @@
 //! checkpoint, one that does not fit its design, or one resumed with another design's file is
 //! refused with exit status 2.
 
+mod common;
+use common::{json, lce, s};
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use serde_json::Value;
 
@@ -21,13 +23,6 @@ fn design(name: &str, gamma: f64) -> String {
  "constraints": {{"illuminated_fraction_max": 0.4}}, "filter": {{"radius": 1.2, "projection": {{"eta": 0.5, "beta_max": 4.0}}}},
  "optimizer": {{"method": "mma", "max_iterations": 60, "tolerance": 1e-3, "move_limit": 0.2}}}}"#
     )
-}
-
-fn lce(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_lce-design"))
-        .args(args)
-        .output()
-        .unwrap()
 }
 
 fn ok(args: &[&str]) {
@@ -48,10 +43,6 @@ fn refused(args: &[&str], words: &str) {
         err.contains(words),
         "{args:?}: expected '{words}' in: {err}"
     );
-}
-
-fn json(p: &Path) -> Value {
-    serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
 }
 
 fn levels(p: &Path) -> Vec<f64> {
@@ -81,10 +72,6 @@ fn close(a: &Value, b: &Value, what: &str) {
         (x - y).abs() <= 1e-12 * x.abs().max(1.0),
         "{what}: {x} vs {y}"
     );
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
 }
 
 /// Two finished path runs agree: per target the status, iteration count, reached position,

@@ -4,8 +4,10 @@
 //! shell's true size (dpi / 25.4 pixels per mm, no margin), with the dpi in the PNG's pHYs
 //! chunk; bad resolutions and patterns of another mesh are rejected with exit status 2.
 
+mod common;
+use common::{run, s, scratch};
+
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 /// A 30 x 4 mm strip, 15 x 2 cells split in triangles (60 elements), lit in x in [10, 20].
 const STRIP: &str = r#"{
@@ -19,32 +21,6 @@ const STRIP: &str = r#"{
   "probes": {"tip": [30.0, 2.0, 0.0]},
   "illumination": {"kind": "rects", "rects": [[10.0, 0.0, 20.0, 4.0]]}
 }"#;
-
-fn scratch(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("lce-render-{}-{tag}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn run(args: &[&str]) -> (i32, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_lce-design"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        format!(
-            "{}{}",
-            String::from_utf8_lossy(&out.stdout),
-            String::from_utf8_lossy(&out.stderr)
-        ),
-    )
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
 
 /// A decoded PNG: size, channels per pixel, pixels, and the pHYs resolution (pixels per
 /// metre) if present.

@@ -2,7 +2,8 @@
 //! resumed ends with the same design as an uninterrupted run: same iterations, same history,
 //! same result to 1e-12 (here: bitwise).
 
-use std::process::Command;
+mod common;
+use common::run_ok;
 
 const DESIGN: &str = r#"{
   "name": "resume",
@@ -19,14 +20,6 @@ const DESIGN: &str = r#"{
   "filter": {"radius": 1.2, "projection": {"eta": 0.5, "beta_max": 8.0}},
   "optimizer": {"method": "mma", "max_iterations": 45, "tolerance": 1e-9, "move_limit": 0.2}
 }"#;
-
-fn run(args: &[&str]) {
-    let o = Command::new(env!("CARGO_BIN_EXE_lce-design"))
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-}
 
 #[test]
 fn resumed_run_ends_with_the_same_design() {
@@ -53,13 +46,13 @@ fn assert_resume_matches(design: &str, tag: &str, stop_after: usize) {
     let f = dir.join("d.json");
     std::fs::write(&f, design).unwrap();
     let (a, b) = (dir.join("a"), dir.join("b"));
-    run(&[
+    run_ok(&[
         "optimise",
         f.to_str().unwrap(),
         "--out",
         a.to_str().unwrap(),
     ]);
-    run(&[
+    run_ok(&[
         "optimise",
         f.to_str().unwrap(),
         "--out",
@@ -71,7 +64,7 @@ fn assert_resume_matches(design: &str, tag: &str, stop_after: usize) {
         serde_json::from_str(&std::fs::read_to_string(b.join("result.json")).unwrap()).unwrap();
     assert_eq!(stopped["iterations"], stop_after);
     assert!(b.join("checkpoint.json").exists());
-    run(&["optimise", "--resume", b.to_str().unwrap()]);
+    run_ok(&["optimise", "--resume", b.to_str().unwrap()]);
     let read = |d: &std::path::Path, f: &str| std::fs::read_to_string(d.join(f)).unwrap();
     let ra: serde_json::Value = serde_json::from_str(&read(&a, "result.json")).unwrap();
     let rb: serde_json::Value = serde_json::from_str(&read(&b, "result.json")).unwrap();
@@ -122,13 +115,13 @@ fn checkpoint_without_checksum_is_still_read() {
     )
     .unwrap();
     let (a, b) = (dir.join("a"), dir.join("b"));
-    run(&[
+    run_ok(&[
         "optimise",
         f.to_str().unwrap(),
         "--out",
         a.to_str().unwrap(),
     ]);
-    run(&[
+    run_ok(&[
         "optimise",
         f.to_str().unwrap(),
         "--out",
@@ -142,7 +135,7 @@ fn checkpoint_without_checksum_is_still_read() {
     assert!(v.get("path").is_none());
     assert!(v.as_object_mut().unwrap().remove("checksum").is_some());
     std::fs::write(&ck, v.to_string()).unwrap();
-    run(&["optimise", "--resume", b.to_str().unwrap()]);
+    run_ok(&["optimise", "--resume", b.to_str().unwrap()]);
     let read = |d: &std::path::Path| std::fs::read_to_string(d.join("pattern.csv")).unwrap();
     assert_eq!(read(&a), read(&b));
     let _ = std::fs::remove_dir_all(&dir);
