@@ -437,9 +437,11 @@ impl Newton {
             if it == s.max_iterations {
                 return Ok((false, residuals));
             }
-            // a warm start still above its first residual after four full iterations is not
-            // converging: hand over to load stepping instead of using up the iterations
-            if warm && it >= 4 && residuals[1..].iter().all(|r| *r >= residuals[0]) {
+            // a warm start still above its first residual after eight full iterations is not
+            // converging: hand over to load stepping instead of using up the iterations (on
+            // the 4x pinch mesh, starts that stayed above it for four or five iterations
+            // still converged in 10 and 14)
+            if warm && it >= 8 && residuals[1..].iter().all(|r| *r >= residuals[0]) {
                 self.predictor_memory = None;
                 return Ok((false, residuals));
             }

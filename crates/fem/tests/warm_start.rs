@@ -76,7 +76,7 @@ fn a_diverging_warm_start_hands_over_to_load_stepping_early() {
         logs.len() - 1
     );
     assert!(!logs[0].converged);
-    assert!(logs[0].residuals.len() <= 5, "{:?}", logs[0].residuals);
+    assert!(logs[0].residuals.len() <= 9, "{:?}", logs[0].residuals);
     assert!(
         logs.len() > 1,
         "no load stepping after the failed warm start"
@@ -90,8 +90,8 @@ fn a_diverging_warm_start_hands_over_to_load_stepping_early() {
 fn a_slow_but_converging_warm_start_is_kept() {
     let model = strip();
     // a large pattern change whose warm start converges in 11 iterations, its first three
-    // residuals above the starting one and the fourth below it: the hand-over rule (still
-    // above after four) must leave it alone, a rule of three would have cut it off
+    // residuals above the starting one: the hand-over rule (still above after eight) must
+    // leave it alone
     let (logs, warm, cold) = warm_then_cold(&model, (20.0, 60.0), (0.0, 30.0));
     eprintln!(
         "warm start: {} iterations, converged {}: {:?}",
