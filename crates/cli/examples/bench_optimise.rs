@@ -23,8 +23,8 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use lce_design::design;
-use lce_design::gradcheck::problem;
 use lce_design::optimise::driver_settings;
+use lce_design::problem::problem;
 use lce_opt::driver::{self, DriverState, IterationLog, StopReason};
 
 fn median(mut v: Vec<f64>) -> f64 {

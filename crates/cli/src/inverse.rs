@@ -16,8 +16,8 @@ use rayon::prelude::*;
 use serde::Deserialize;
 use serde_json::{json, Value};
 
-use crate::gradcheck::CommandError;
 use crate::optimise::{self, OptimiseArgs};
+use crate::problem::CommandError;
 use crate::{atomic, design};
 
 #[derive(Debug, Clone, Deserialize)]
@@ -949,7 +949,7 @@ impl Refiner {
             .as_ref()
             .map(|f| f.projection.beta_max)
             .unwrap_or(16.0);
-        let pb = crate::gradcheck::problem(base, d, beta)?;
+        let pb = crate::problem::problem(base, d, beta)?;
         let settings = lce_opt::driver::DriverSettings {
             method: lce_opt::driver::Method::Mma,
             max_iterations: iterations,

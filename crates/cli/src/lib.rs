@@ -9,6 +9,7 @@ pub mod gradcheck;
 pub mod inverse;
 pub mod optimise;
 pub mod output;
+pub mod problem;
 pub mod render;
 pub mod render_command;
 pub mod vtu;

@@ -13,7 +13,7 @@ use serde_json::json;
 
 use crate::checkpoint::{Checkpoint, FinishedTarget, PathProgress};
 use crate::design::{self, OptimizerMethod};
-use crate::gradcheck::{problem, CommandError};
+use crate::problem::{problem, CommandError};
 use crate::{atomic, output, render};
 
 fn failed(e: impl std::fmt::Display) -> CommandError {

@@ -18,7 +18,7 @@ use anyhow::anyhow;
 use serde_json::json;
 
 use crate::design::{self, Design, DesignError};
-use crate::gradcheck::CommandError;
+use crate::problem::CommandError;
 use crate::{build, render};
 
 /// Allowed `--dpi` values (dots per inch).
