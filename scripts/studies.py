@@ -110,6 +110,13 @@ def main():
             lines.append(f"| {label} | {r['objective_reported']:.3f} | {r['illuminated_fraction']:.3f} | "
                          f"{r['pattern_center'][0]:.2f} | {r['non_discreteness']:.3f} | {r['iterations']} | "
                          f"{r['timing']['total_s']:.1f} |")
+    # the hand-written observations of an earlier results.md are kept (the tables are not)
+    old = ROOT / "docs" / "results.md"
+    if old.exists():
+        text = old.read_text()
+        start, end = text.find("## Observations"), text.find("## Pictures")
+        if start >= 0 and end > start:
+            lines += [""] + text[start:end].rstrip("\n").split("\n")
     lines += ["", "## Pictures", ""]
     for g, label, d, r in results:
         n = d["name"]
