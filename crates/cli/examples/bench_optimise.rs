@@ -177,9 +177,8 @@ fn main() -> anyhow::Result<()> {
         per(update)
     );
     println!(
-        "  equilibrium: {:.2} Newton iterations, {:.2} \
-         factorisations, {:.2} solves (adjoint included); assembly {:.2} ms, numeric \
-         factorisation {:.2} ms, solves {:.2} ms",
+        "  equilibrium: {:.2} Newton iterations, {:.2} factorisations, {:.2} solves (adjoint \
+         included); assembly {:.2} ms, numeric factorisation {:.2} ms, solves {:.2} ms",
         pb.newton.total_iterations as f64 / iters,
         (lt.factorisations - nref) as f64 / iters,
         (lt.solves - nref) as f64 / iters,
