@@ -14,10 +14,11 @@
 //! after it), so that the load from other processes on a shared machine, which drifts over
 //! minutes, cancels. The median over the chunks is reported.
 //!
-//! Also printed: the split of a design iteration into equilibrium (assembly, numeric
-//! factorisation, triangular solves), adjoint, and update, summed over the whole run; the
-//! filter's share (its forward and transposed products, timed separately); and the update's
-//! share of the design iteration.
+//! A residual-only assembly (force without tangent, as the predictors use it) is timed three
+//! times beside it. Also printed: the split of a design iteration into equilibrium
+//! (assembly, numeric factorisation, triangular solves), adjoint, and update, summed over the
+//! whole run; the filter's share (its forward and transposed products, timed separately); and
+//! the update's share of the design iteration.
 
 use std::path::PathBuf;
 use std::time::Instant;
