@@ -123,19 +123,12 @@ fn locate(args: &RenderArgs) -> Result<Located, CommandError> {
                 input.display()
             )));
         }
-        let design = match &args.design {
-            Some(p) => p.clone(),
-            None => {
-                let p = input.join("design.json");
-                if !p.is_file() {
-                    return Err(bad(format!(
-                        "{}: no design.json in this folder (simulate and optimise write it; older runs lack it): pass the design the pattern belongs to with --design DESIGN.json",
-                        input.display()
-                    )));
-                }
-                p
-            }
-        };
+        let design = design_of(&args.design, input, || {
+            format!(
+                "{}: no design.json in this folder (simulate and optimise write it; older runs lack it): pass the design the pattern belongs to with --design DESIGN.json",
+                input.display()
+            )
+        })?;
         return Ok(Located {
             pattern,
             design,
@@ -160,19 +153,12 @@ fn locate(args: &RenderArgs) -> Result<Located, CommandError> {
             input.display()
         )));
     }
-    let design = match &args.design {
-        Some(p) => p.clone(),
-        None => {
-            let sibling = folder.join("design.json");
-            if !sibling.is_file() {
-                return Err(bad(format!(
-                    "{}: render needs the design this pattern belongs to (its mesh gives the element shapes): pass --design DESIGN.json",
-                    input.display()
-                )));
-            }
-            sibling
-        }
-    };
+    let design = design_of(&args.design, &folder, || {
+        format!(
+            "{}: render needs the design this pattern belongs to (its mesh gives the element shapes): pass --design DESIGN.json",
+            input.display()
+        )
+    })?;
     let stem = input
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
@@ -183,6 +169,26 @@ fn locate(args: &RenderArgs) -> Result<Located, CommandError> {
         out_dir: folder,
         stem,
     })
+}
+
+/// The design a pattern belongs to: the one given with `--design`, else the design.json in
+/// `folder`; if there is none, the error `missing` describes.
+fn design_of(
+    given: &Option<PathBuf>,
+    folder: &Path,
+    missing: impl FnOnce() -> String,
+) -> Result<PathBuf, CommandError> {
+    match given {
+        Some(p) => Ok(p.clone()),
+        None => {
+            let p = folder.join("design.json");
+            if p.is_file() {
+                Ok(p)
+            } else {
+                Err(bad(missing()))
+            }
+        }
+    }
 }
 
 /// Reads a design for its mesh. A `file` illumination whose pattern file cannot be read (a
