@@ -442,7 +442,6 @@ impl Newton {
             // the 4x pinch mesh, starts that stayed above it for four or five iterations
             // still converged in 10 and 14)
             if warm && it >= 8 && residuals[1..].iter().all(|r| *r >= residuals[0]) {
-                self.predictor_memory = None;
                 return Ok((false, residuals));
             }
             // rigid-body mode: a huge correction means the model is not supported
@@ -472,9 +471,8 @@ impl Newton {
             }
             *state = trial;
         }
-        if warm {
-            self.predictor_memory = None;
-        }
+        // not reached (the last iteration returns above); a failed warm start leaves no
+        // memory: its predictor took it, and `solve` clears it before load stepping
         Ok((false, residuals))
     }
 
