@@ -9,8 +9,7 @@ use rand::{Rng, SeedableRng};
 use serde_json::json;
 
 use crate::design;
-pub use crate::problem::CommandError;
-use crate::problem::{bad, failed, problem};
+use crate::problem::{bad, failed, problem, CommandError};
 
 pub fn run(
     path: &Path,

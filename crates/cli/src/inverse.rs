@@ -17,7 +17,7 @@ use serde::Deserialize;
 use serde_json::{json, Value};
 
 use crate::optimise::{self, OptimiseArgs};
-use crate::problem::CommandError;
+use crate::problem::{bad, CommandError};
 use crate::{atomic, design};
 
 #[derive(Debug, Clone, Deserialize)]
@@ -33,13 +33,6 @@ pub struct Sweep {
 
 fn default_degree() -> usize {
     2
-}
-
-fn bad(path: &Path, field: &str, msg: impl std::fmt::Display) -> CommandError {
-    CommandError {
-        code: 2,
-        error: anyhow!("{}: field '{field}': {msg}", path.display()),
-    }
 }
 
 /// Read and check a sweep file; returns it and the base design's text.

@@ -13,15 +13,8 @@ use serde_json::json;
 
 use crate::checkpoint::{Checkpoint, FinishedTarget, PathProgress};
 use crate::design::{self, OptimizerMethod};
-use crate::problem::{problem, CommandError};
+use crate::problem::{failed, problem, CommandError};
 use crate::{atomic, output, render};
-
-fn failed(e: impl std::fmt::Display) -> CommandError {
-    CommandError {
-        code: 1,
-        error: anyhow!("{e}"),
-    }
-}
 
 /// Continuation schedule for a design: β = 1, 2, 4, … up to `beta_max`, at least 10 and at
 /// most max_iterations/(levels + 2) iterations per level, stepping early once the design

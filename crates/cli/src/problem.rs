@@ -28,7 +28,7 @@ impl From<DesignError> for CommandError {
     }
 }
 
-pub(crate) fn bad(path: &Path, field: &str, msg: &str) -> CommandError {
+pub(crate) fn bad(path: &Path, field: &str, msg: impl std::fmt::Display) -> CommandError {
     CommandError {
         code: 2,
         error: anyhow!("{}: field '{field}': {msg}", path.display()),
@@ -115,8 +115,7 @@ pub fn problem(path: &Path, d: &Design, beta: f64) -> Result<IlluminationProblem
         radius,
     )
     .map_err(failed)?;
-    let projection =
-        HeavisideProjection::new(eta, beta).map_err(|e| bad(path, "--beta", &e.to_string()))?;
+    let projection = HeavisideProjection::new(eta, beta).map_err(|e| bad(path, "--beta", e))?;
     let mut pb = IlluminationProblem::new(
         model,
         objective,
