@@ -5,7 +5,8 @@
 
 mod common;
 
-use lce_fem::model::{ShellModel, ShellState};
+use common::max_distance;
+use lce_fem::model::ShellModel;
 use lce_fem::solver::{Newton, NewtonSettings, SolveStatus};
 
 fn strip() -> ShellModel {
@@ -26,14 +27,6 @@ fn pattern(model: &ShellModel, k: usize) -> Vec<f64> {
             (base + wiggle).clamp(0.0, 1.0)
         })
         .collect()
-}
-
-fn max_distance(a: &ShellState, b: &ShellState) -> f64 {
-    a.positions
-        .iter()
-        .zip(&b.positions)
-        .map(|(p, q)| (p - q).norm())
-        .fold(0.0, f64::max)
 }
 
 #[test]

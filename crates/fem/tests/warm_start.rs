@@ -4,6 +4,7 @@
 
 mod common;
 
+use common::max_distance;
 use lce_fem::model::ShellModel;
 use lce_fem::solver::{Newton, NewtonSettings, SolveStatus, StepLog};
 
@@ -18,14 +19,6 @@ fn band(model: &ShellModel, from: f64, to: f64) -> Vec<f64> {
         .iter()
         .map(|c| if c[0] >= from && c[0] < to { 1.0 } else { 0.0 })
         .collect()
-}
-
-fn max_distance(a: &lce_fem::model::ShellState, b: &lce_fem::model::ShellState) -> f64 {
-    a.positions
-        .iter()
-        .zip(&b.positions)
-        .map(|(p, q)| (p - q).norm())
-        .fold(0.0, f64::max)
 }
 
 /// Warm start from the equilibrium of pattern `a` to pattern `b`, as the optimisation driver

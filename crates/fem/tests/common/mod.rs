@@ -1,7 +1,10 @@
 //! Test models shared by the integration tests of `lce-fem`.
 
+// each test file is its own crate and uses a part of these
+#![allow(dead_code)]
+
 use lce_fem::mesh::{CellKind, Mesh};
-use lce_fem::model::{ShellModel, Support, SupportKind};
+use lce_fem::model::{ShellModel, ShellState, Support, SupportKind};
 use lce_fem::section::{Actuation, Material, PenetrationProfile};
 
 /// A strip `length` × `width` of triangles (`nx` × `ny` cells), clamped at x = 0: thickness 1,
@@ -37,4 +40,13 @@ pub fn clamped_strip(
         &[],
     )
     .unwrap()
+}
+
+/// The largest distance between corresponding nodes of two states.
+pub fn max_distance(a: &ShellState, b: &ShellState) -> f64 {
+    a.positions
+        .iter()
+        .zip(&b.positions)
+        .map(|(p, q)| (p - q).norm())
+        .fold(0.0, f64::max)
 }
