@@ -17,7 +17,7 @@ use serde::Deserialize;
 use serde_json::{json, Value};
 
 use crate::optimise::{self, OptimiseArgs};
-use crate::problem::{bad, CommandError};
+use crate::problem::{bad, failed, CommandError};
 use crate::{atomic, design};
 
 #[derive(Debug, Clone, Deserialize)]
@@ -122,10 +122,8 @@ pub fn fit(path: &Path, out: Option<PathBuf>) -> Result<u8, CommandError> {
     check_sweep_reach(path, &sweep, &base_design, &built)?;
     let dir =
         out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-sweep", base_design.name)));
-    std::fs::create_dir_all(&dir).map_err(|e| CommandError {
-        code: 1,
-        error: anyhow!("cannot create {}: {e}", dir.display()),
-    })?;
+    std::fs::create_dir_all(&dir)
+        .map_err(|e| failed(format!("cannot create {}: {e}", dir.display())))?;
     let dir = std::fs::canonicalize(&dir).unwrap_or(dir);
     let mut base_json: Value = serde_json::from_str(&base_text).map_err(|e| CommandError {
         code: 2,
@@ -141,10 +139,7 @@ pub fn fit(path: &Path, out: Option<PathBuf>) -> Result<u8, CommandError> {
         .collect();
     let mut designs = Vec::new();
     for (r, sub, target) in &runs {
-        std::fs::create_dir_all(sub).map_err(|e| CommandError {
-            code: 1,
-            error: anyhow!("{e}"),
-        })?;
+        std::fs::create_dir_all(sub).map_err(failed)?;
         base_json["objective"]["target"] = json!(target);
         base_json["name"] = json!(format!("{}-r{r:.4}", base_design.name));
         let f = sub.join("design.json");
@@ -187,10 +182,7 @@ pub fn fit(path: &Path, out: Option<PathBuf>) -> Result<u8, CommandError> {
                 res["status"], res["iterations"], res["pattern_center"][0]
             );
             if code != 0 {
-                return Err(CommandError {
-                    code: 1,
-                    error: anyhow!("the optimisation for ratio {r} failed"),
-                });
+                return Err(failed(format!("the optimisation for ratio {r} failed")));
             }
             Ok((*r, res))
         })
@@ -205,10 +197,7 @@ pub fn fit(path: &Path, out: Option<PathBuf>) -> Result<u8, CommandError> {
         .map(|(_, res)| res["pattern_center"][0].as_f64().unwrap_or(f64::NAN))
         .collect();
     if y.iter().any(|v| !v.is_finite()) {
-        return Err(CommandError {
-            code: 1,
-            error: anyhow!("an optimum has no lit region (no pattern centre)"),
-        });
+        return Err(failed("an optimum has no lit region (no pattern centre)"));
     }
     let (coefficients, r2, residuals) = polyfit(&x, &y, sweep.degree);
     let curve = json!({
@@ -735,10 +724,8 @@ pub fn lookup(
     }
 
     let dir = out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-lookup", d.name)));
-    std::fs::create_dir_all(&dir).map_err(|e| CommandError {
-        code: 1,
-        error: anyhow!("cannot create {}: {e}", dir.display()),
-    })?;
+    std::fs::create_dir_all(&dir)
+        .map_err(|e| failed(format!("cannot create {}: {e}", dir.display())))?;
     let mut refiner = if refine > 0 {
         Some(Refiner::new(&base, &d, node, refine)?)
     } else {
@@ -765,18 +752,12 @@ pub fn lookup(
         let mut newton = lce_fem::solver::Newton::new(model, crate::build::newton_settings(&d));
         let eq = newton
             .solve(model, &p.level, None, &mut |_| {})
-            .map_err(|e| CommandError {
-                code: 1,
-                error: anyhow!("{e}"),
-            })?;
+            .map_err(failed)?;
         let wanted = p.wanted;
         let x = eq.state.positions[node];
         let err = dist3([x[0], x[1], x[2]], wanted);
         let sub = dir.join(format!("lookup-{r:.4}"));
-        std::fs::create_dir_all(&sub).map_err(|e| CommandError {
-            code: 1,
-            error: anyhow!("{e}"),
-        })?;
+        std::fs::create_dir_all(&sub).map_err(failed)?;
         let energies = newton.assembler.element_energies().to_vec();
         let extra = json!({"ratio": r, "wanted": wanted, "error": err, "error_percent_of_length": 100.0 * err / length,
                            "predicted_center": p.c, "source_ratio": p.source_ratio, "notes": p.notes});
@@ -974,10 +955,7 @@ impl Refiner {
     ) -> Result<Refined, CommandError> {
         use lce_opt::driver::{self, DriverState};
         let t0 = Instant::now();
-        let failed = |e: &dyn std::fmt::Display| CommandError {
-            code: 1,
-            error: anyhow!("refinement: {e}"),
-        };
+        let failed = |e: &dyn std::fmt::Display| failed(format!("refinement: {e}"));
         self.pb.objective = lce_opt::objective::Objective::Position {
             node: self.node,
             target: wanted,
