@@ -60,8 +60,14 @@ fn run(gamma: f64, tag: &str) -> serde_json::Value {
             let row = hist.lines().nth(it as usize).unwrap();
             let j: f64 = row.split(',').nth(1).unwrap().parse().unwrap();
             let reported = r["objective"].as_f64().unwrap();
+            // the report re-solves the kept design from another start: both equilibria meet
+            // the Newton tolerance (1e-8 of the reference force) but are not the same state,
+            // and the tip may differ by a few 1e-8 L (4e-8 L measured). With
+            // J = |x_tip − target|²/L² that moves J by 2|x_tip − target|/L · δ/L, so allow
+            // a tip difference of 2.5e-7 L; another design of the run differs far more
+            let allowed = 1e-6 * j.abs() + 5e-7 * j.abs().sqrt();
             assert!(
-                (j - reported).abs() <= 1e-6 * j.abs(),
+                (j - reported).abs() <= allowed,
                 "target {k}: best iteration {it} had J = {j}, reported {reported}"
             );
         }

@@ -2,20 +2,26 @@
 //! performance target), measured in one process.
 //!
 //! Run: `cargo run --release -p lce-design --example bench_optimise -- [DESIGN.json]
-//! [--refine K]` (default designs/pinch.json; `--refine K` divides every cell into K × K,
-//! `--refine 2` is the 4× finer mesh).
+//! [--refine K] [--secant K] [--secant-window W]` (default designs/pinch.json).
+//! `--refine K` divides every cell into K × K (`--refine 2` is the 4× finer mesh);
+//! `--secant K` sets the secant-accelerated chord steps allowed after a Newton step (0 turns
+//! them off) and `--secant-window W` the relative residual below which they are tried.
 //!
-//! The optimisation runs exactly as `lce-design optimise` runs it, in chunks of 10 design
-//! iterations. After each chunk one Newton iteration of the same mesh (assembly of force and
-//! tangent, numeric factorisation, one solve) is timed three times at the current
-//! equilibrium under the current pattern. That is the factorisation the solver holds at that
-//! point anyway, so the measurement does not change the run. The ratio is then formed chunk
-//! by chunk (mean design iteration of the chunk / fastest of the three Newton iterations
-//! after it), so that the load from other processes on a shared machine, which drifts over
-//! minutes, cancels. The median over the chunks is reported.
+//! The optimisation runs exactly as `lce-design optimise` runs it, one design iteration per
+//! call of the driver. After each design iteration one Newton iteration of the same mesh
+//! (assembly of force and tangent, numeric factorisation, one solve) is timed three times at
+//! the current equilibrium under the current pattern. That is the factorisation the solver
+//! holds at that point anyway, so the measurement does not change the run. The ratio is the
+//! sum of the design iterations over the sum of the medians of those three, each design
+//! iteration paired with the Newton iterations right after it, so that the load from other
+//! processes on a shared machine, which drifts over seconds to minutes, falls on both alike.
+//! Also printed: the median of the per-iteration ratios, the ratio per 10 iterations, and
+//! the estimator used until session 5 (mean design iteration of a chunk of 10 over the
+//! fastest of the three Newton iterations after the chunk, which sets a mean that includes
+//! the slow moments against a minimum that excludes them).
 //!
 //! A residual-only assembly (force without tangent, as the predictors use it) is timed three
-//! times beside it. Also printed: the split of a design iteration into equilibrium
+//! times every 10 iterations. Also printed: the split of a design iteration into equilibrium
 //! (assembly, numeric factorisation, triangular solves), adjoint, and update, summed over the
 //! whole run; the filter's share (its forward and transposed products, timed separately); and
 //! the update's share of the design iteration.
@@ -62,6 +68,20 @@ fn main() -> anyhow::Result<()> {
         .ok_or_else(|| anyhow::anyhow!("{}: no optimizer", path.display()))?;
     let beta_max = d.filter.as_ref().map_or(16.0, |f| f.projection.beta_max);
     let mut pb = problem(&path, &d, 1.0).map_err(|e| e.error)?;
+    if let Some(k) = args
+        .iter()
+        .position(|a| a == "--secant")
+        .and_then(|i| args.get(i + 1))
+    {
+        pb.newton.settings.secant_steps = k.parse()?;
+    }
+    if let Some(w) = args
+        .iter()
+        .position(|a| a == "--secant-window")
+        .and_then(|i| args.get(i + 1))
+    {
+        pb.newton.settings.secant_window = w.parse()?;
+    }
     let mut settings = driver_settings(&opt, beta_max);
     let n = pb.model.n_cells();
     println!(
@@ -72,24 +92,29 @@ fn main() -> anyhow::Result<()> {
     );
     let mut state = DriverState::new(vec![pb.fraction_max; n], 1.0);
     let mut logs: Vec<IterationLog> = Vec::new();
-    let (mut ratios, mut references) = (Vec::new(), Vec::new());
-    // Σ design-iteration time and Σ (iterations × reference) over the chunks
-    let (mut spent, mut equivalent) = (0.0, 0.0);
+    // per design iteration: its time and the median of the three Newton iterations after it
+    let mut pairs: Vec<(f64, f64)> = Vec::new();
+    // the earlier estimator: mean design iteration of a chunk of 10 / fastest of the three
+    // Newton iterations after the chunk's last iteration
+    let (mut old_ratios, mut old_spent, mut old_equivalent) = (Vec::new(), 0.0, 0.0);
     let (mut ref_assembly, mut ref_numeric, mut ref_solve) = (Vec::new(), Vec::new(), Vec::new());
     let mut ref_residual = Vec::new();
     let t0 = Instant::now();
     let stop = loop {
-        settings.max_iterations = (state.iteration + 10).min(opt.max_iterations);
+        settings.max_iterations = (state.iteration + 1).min(opt.max_iterations);
         let first = logs.len();
         let stop = driver::optimise(&mut pb, &settings, &mut state, &mut |log, _| {
             logs.push(log.clone());
             true
         })?;
-        let chunk = &logs[first..];
-        // one Newton iteration at the current equilibrium (the factorisation held already)
-        if let (Some(ws), Some(il)) = (&state.warm_start, &state.prev_illumination) {
+        // Newton iterations at the current equilibrium (the factorisation held already)
+        if let (Some(log), Some(ws), Some(il)) = (
+            logs[first..].last(),
+            &state.warm_start,
+            &state.prev_illumination,
+        ) {
             let scales = pb.model.element_scales(il, 1.0);
-            let mut best = f64::INFINITY;
+            let mut three = Vec::new();
             for _ in 0..3 {
                 let t = Instant::now();
                 let ev = pb
@@ -105,21 +130,23 @@ fn main() -> anyhow::Result<()> {
                 ref_assembly.push(ta);
                 ref_numeric.push(tf - ta);
                 ref_solve.push(ts - tf);
-                best = best.min(ts);
+                three.push(ts);
             }
-            references.push(best);
-            for _ in 0..3 {
-                let t = Instant::now();
-                pb.newton
-                    .assembler
-                    .evaluate(&pb.model, ws, &scales, 1.0, false);
-                ref_residual.push(t.elapsed().as_secs_f64());
-            }
-            if !chunk.is_empty() {
-                let mean = chunk.iter().map(|l| l.seconds).sum::<f64>() / chunk.len() as f64;
-                ratios.push(mean / best);
-                spent += mean * chunk.len() as f64;
-                equivalent += best * chunk.len() as f64;
+            pairs.push((log.seconds, median(three.clone())));
+            if logs.len().is_multiple_of(10) {
+                for _ in 0..3 {
+                    let t = Instant::now();
+                    pb.newton
+                        .assembler
+                        .evaluate(&pb.model, ws, &scales, 1.0, false);
+                    ref_residual.push(t.elapsed().as_secs_f64());
+                }
+                let chunk = &logs[logs.len() - 10..];
+                let mean = chunk.iter().map(|l| l.seconds).sum::<f64>() / 10.0;
+                let fastest = three.iter().copied().fold(f64::INFINITY, f64::min);
+                old_ratios.push(mean / fastest);
+                old_spent += 10.0 * mean;
+                old_equivalent += 10.0 * fastest;
             }
         }
         if !matches!(stop, StopReason::MaxIterations) || state.iteration >= opt.max_iterations {
@@ -158,12 +185,18 @@ fn main() -> anyhow::Result<()> {
         "stop: {stop:?} after {} iterations, {total:.1} s in all",
         logs.len()
     );
+    if let Some(last) = logs.last() {
+        println!(
+            "last iteration: objective {:.6e}, constraint {:.3e}, non-discreteness {:.4}, beta {}",
+            last.objective, last.constraint, last.non_discreteness, last.beta
+        );
+    }
+    let references: Vec<f64> = pairs.iter().map(|p| p.1).collect();
     println!(
-        "Newton iteration of this mesh: {:.2} ms (median over {} chunks of the fastest of 3; \
-         medians of all {}: assembly {:.2}, numeric factorisation {:.2}, solve {:.2}; \
+        "Newton iteration of this mesh: {:.2} ms (median of the {} timed, three after each \
+         design iteration; medians: assembly {:.2}, numeric factorisation {:.2}, solve {:.2}; \
          residual-only assembly {:.2})",
         ms(median(references.clone())),
-        references.len(),
         nref,
         ms(median(ref_assembly)),
         ms(median(ref_numeric)),
@@ -178,9 +211,11 @@ fn main() -> anyhow::Result<()> {
         per(update)
     );
     println!(
-        "  equilibrium: {:.2} Newton iterations, {:.2} factorisations, {:.2} solves (adjoint \
-         included); assembly {:.2} ms, numeric factorisation {:.2} ms, solves {:.2} ms",
+        "  equilibrium: {:.2} Newton iterations (+ {:.2} secant steps), {:.2} factorisations, \
+         {:.2} solves (adjoint included); assembly {:.2} ms, numeric factorisation {:.2} ms, \
+         solves {:.2} ms",
         pb.newton.total_iterations as f64 / iters,
+        pb.newton.total_secant_steps as f64 / iters,
         (lt.factorisations - nref) as f64 / iters,
         (lt.solves - nref) as f64 / iters,
         per(assembly),
@@ -196,16 +231,28 @@ fn main() -> anyhow::Result<()> {
         "update share: {:.1} % (target <= 25 %)",
         100.0 * update / (iters * design_it)
     );
+    let spent: f64 = pairs.iter().map(|p| p.0).sum();
+    let equivalent: f64 = references.iter().sum();
+    let per_ten: Vec<String> = pairs
+        .chunks(10)
+        .map(|c| {
+            let (t, r) = c.iter().fold((0.0, 0.0), |a, p| (a.0 + p.0, a.1 + p.1));
+            format!("{:.2}", t / r)
+        })
+        .collect();
     println!(
-        "design iteration / Newton iteration: {:.2} on average (target <= 4); per chunk of 10: \
-         median {:.2}, {}",
+        "design iteration / Newton iteration: {:.2} on average (target <= 4; sum of the design \
+         iterations over the sum of the Newton iterations timed after each); median of the \
+         per-iteration ratios {:.2}; per 10 iterations: {}",
         spent / equivalent,
-        median(ratios.clone()),
-        ratios
-            .iter()
-            .map(|r| format!("{r:.2}"))
-            .collect::<Vec<_>>()
-            .join(" ")
+        median(pairs.iter().map(|p| p.0 / p.1).collect()),
+        per_ten.join(" ")
+    );
+    println!(
+        "  earlier estimator (chunk mean over the fastest of three after the chunk): {:.2} on \
+         average, chunk median {:.2}",
+        old_spent / old_equivalent,
+        median(old_ratios)
     );
     Ok(())
 }

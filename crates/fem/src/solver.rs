@@ -31,6 +31,11 @@ pub struct NewtonSettings {
     /// moment is not conservative, and the tangent's skew part then persists at
     /// equilibrium).
     pub symmetric_tangent: Option<bool>,
+    /// Secant-accelerated chord steps tried after a Newton step before the next tangent is
+    /// assembled and factorised (docs/theory.md §6); 0 turns them off.
+    pub secant_steps: usize,
+    /// Relative residual |r| / reference below which those steps are tried.
+    pub secant_window: f64,
 }
 
 impl Default for NewtonSettings {
@@ -42,6 +47,8 @@ impl Default for NewtonSettings {
             line_search: true,
             min_step: 1e-4,
             symmetric_tangent: None,
+            secant_steps: 6,
+            secant_window: 1e-4,
         }
     }
 }
@@ -114,6 +121,9 @@ pub struct Newton {
     /// benchmarks; `time_assembly` is that of the last solve).
     pub total_assembly: Duration,
     pub total_iterations: usize,
+    /// Secant-accelerated chord steps summed over every solve (each one residual-only
+    /// assembly and one triangular solve).
+    pub total_secant_steps: usize,
     /// Residual norm below which round-off dominates: 4 ε |X|max √(Σ_e |K̄_e|²).
     pub noise_floor: f64,
     /// Use the current factorisation for the first iteration of the next warm-started
@@ -178,6 +188,7 @@ impl Newton {
             time_assembly: Duration::ZERO,
             total_assembly: Duration::ZERO,
             total_iterations: 0,
+            total_secant_steps: 0,
             noise_floor: 4.0 * f64::EPSILON * xmax.max(model.mesh.element_size) * kscale,
             reuse_factorisation: false,
             reuse_first: false,
@@ -371,7 +382,8 @@ impl Newton {
     ) -> Result<(bool, Vec<f64>), FemError> {
         let s = self.settings;
         let scales = model.element_scales(illumination, lambda);
-        let reference = (f_ref * lambda).max(1e-300);
+        let base_reference = (f_ref * lambda).max(1e-300);
+        let reference = base_reference;
         let mut residuals = Vec::new();
         let mut energy0 = None;
         // a warm start learns its predictor's second-order error for the next one
@@ -470,10 +482,104 @@ impl Newton {
                 }
             }
             *state = trial;
+            // with the tangent just factorised still a good one, a nearly converged iterate
+            // is finished by secant-accelerated chord steps instead of a new factorisation
+            if fresh_tangent && s.secant_steps > 0 {
+                if let Some((better, increment)) =
+                    self.secant_chord(model, state, &scales, lambda, base_reference)
+                {
+                    if let Some(m) = learned.as_mut() {
+                        for (a, d) in m.correction.iter_mut().zip(&increment) {
+                            *a += d;
+                        }
+                    }
+                    *state = better;
+                }
+            }
         }
         // not reached (the last iteration returns above); a failed warm start leaves no
         // memory: its predictor took it, and `solve` clears it before load stepping
         Ok((false, residuals))
+    }
+
+    /// Secant-accelerated chord steps from `x`, the iterate a Newton step has just reached,
+    /// with the factorisation P of the iterate it left (docs/theory.md §6): Anderson
+    /// acceleration (Anderson 1965; Walker & Ni 2011, type II, full history) of the chord
+    /// map g(s) = s − P⁻¹ r(x ⊕ s) on the increment s from x. Step j + 1 takes
+    /// s_{j+1} = s_j + f_j − (ΔS + ΔF) γ, f_j = g(s_j) − s_j, with ΔS, ΔF the differences of
+    /// the earlier s and f and γ minimising |f_j − ΔF γ|; each step costs one residual-only
+    /// assembly and one triangular solve. Tried only when |r(x)| is within `secant_window`
+    /// of the reference and not yet converged; stops when converged, after `secant_steps`,
+    /// or when the residual exceeds ten times the best. Returns the best iterate and its
+    /// increment from x, or None if no step improved on x.
+    fn secant_chord(
+        &mut self,
+        model: &ShellModel,
+        x: &ShellState,
+        scales: &[f64],
+        lambda: f64,
+        base_reference: f64,
+    ) -> Option<(ShellState, Vec<f64>)> {
+        let s = self.settings;
+        let converged = |rn: f64, force_norm: f64, floor: f64| {
+            rn <= s.tolerance * base_reference.max(force_norm) || rn <= floor
+        };
+        let t = Instant::now();
+        let ev = self.assembler.evaluate(model, x, scales, lambda, false);
+        self.count_assembly(t);
+        let r0 = norm(&ev.residual);
+        let window = s.secant_window * base_reference.max(ev.element_force_norm);
+        if !r0.is_finite() || r0 > window || converged(r0, ev.element_force_norm, self.noise_floor)
+        {
+            return None;
+        }
+        let mut f: Vec<f64> = ev.residual.iter().map(|r| -r).collect();
+        self.linear.solve(&mut f).ok()?;
+        let n = f.len();
+        let mut increment = vec![0.0; n];
+        let (mut d_s, mut d_f): (Vec<Vec<f64>>, Vec<Vec<f64>>) = (Vec::new(), Vec::new());
+        let mut previous: Option<(Vec<f64>, Vec<f64>)> = None;
+        let mut best: Option<(f64, ShellState, Vec<f64>)> = None;
+        for _ in 0..s.secant_steps {
+            if let Some((s_prev, f_prev)) = previous.take() {
+                d_s.push(increment.iter().zip(&s_prev).map(|(a, b)| a - b).collect());
+                d_f.push(f.iter().zip(&f_prev).map(|(a, b)| a - b).collect());
+            }
+            let mut next: Vec<f64> = increment.iter().zip(&f).map(|(a, b)| a + b).collect();
+            if !d_f.is_empty() {
+                let a = nalgebra::DMatrix::from_fn(n, d_f.len(), |i, j| d_f[j][i]);
+                let b = nalgebra::DVector::from_column_slice(&f);
+                let gamma = a.svd(true, true).solve(&b, 1e-12).ok()?;
+                for (j, g) in gamma.iter().enumerate() {
+                    for ((v, ds), df) in next.iter_mut().zip(&d_s[j]).zip(&d_f[j]) {
+                        *v -= g * (ds + df);
+                    }
+                }
+            }
+            previous = Some((std::mem::replace(&mut increment, next), f.clone()));
+            let mut y = x.clone();
+            y.apply_increment(model, &increment, 1.0);
+            let t = Instant::now();
+            let ev = self.assembler.evaluate(model, &y, scales, lambda, false);
+            self.count_assembly(t);
+            self.total_secant_steps += 1;
+            let rn = norm(&ev.residual);
+            if !rn.is_finite() {
+                break;
+            }
+            let best_r = best.as_ref().map_or(r0, |b| b.0);
+            if rn < best_r {
+                best = Some((rn, y, increment.clone()));
+            }
+            if converged(rn, ev.element_force_norm, self.noise_floor) || rn > 10.0 * best_r {
+                break;
+            }
+            f = ev.residual.iter().map(|r| -r).collect();
+            if self.linear.solve(&mut f).is_err() {
+                break;
+            }
+        }
+        best.map(|(_, y, inc)| (y, inc))
     }
 
     /// The second-order predictor of a warm start (docs/theory.md §6). The first-order

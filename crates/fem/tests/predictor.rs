@@ -32,8 +32,12 @@ fn pattern(model: &ShellModel, k: usize) -> Vec<f64> {
 #[test]
 fn second_order_predictor_cuts_the_predictor_residual_and_iterations() {
     let model = strip();
+    // without the secant steps, which would finish both variants' last iterations alike
+    // (crates/fem/tests/secant.rs tests those): the predictor's effect shows in the count of
+    // Newton iterations
     let settings = NewtonSettings {
         tolerance: 1e-10,
+        secant_steps: 0,
         ..Default::default()
     };
     let mut newton = Newton::new(&model, settings);

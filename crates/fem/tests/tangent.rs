@@ -113,6 +113,8 @@ fn newton_converges_quadratically_near_the_solution() {
             load_steps: 4,
             tolerance: 1e-14,
             max_iterations: 40,
+            // plain Newton: the secant steps would finish the last iterations instead
+            secant_steps: 0,
             ..Default::default()
         },
     );

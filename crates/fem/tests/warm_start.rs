@@ -33,7 +33,12 @@ fn warm_then_cold(
     lce_fem::solver::Equilibrium,
     lce_fem::solver::Equilibrium,
 ) {
-    let settings = NewtonSettings::default();
+    // a tolerance two digits below the default, so that the equilibria can be compared to
+    // 1e-6 (at 1e-8 an accepted state may sit up to ~1e-5 from the exact one on this strip)
+    let settings = NewtonSettings {
+        tolerance: 1e-10,
+        ..Default::default()
+    };
     let mut newton = Newton::new(model, settings);
     let first = newton
         .solve(model, &band(model, a.0, a.1), None, &mut |_| {})
@@ -49,7 +54,13 @@ fn warm_then_cold(
             &mut |s| logs.push(s.clone()),
         )
         .unwrap();
-    let cold = Newton::new(model, settings)
+    // the reference: a cold solve converged far below the tolerance, so that the distance
+    // measures the warm (or handed-over) solve's own error
+    let tight = NewtonSettings {
+        tolerance: 1e-12,
+        ..settings
+    };
+    let cold = Newton::new(model, tight)
         .solve(model, &band(model, b.0, b.1), None, &mut |_| {})
         .unwrap();
     (logs, warm, cold)
@@ -76,13 +87,14 @@ fn a_diverging_warm_start_hands_over_to_load_stepping_early() {
     );
     assert_eq!(warm.status, SolveStatus::Converged);
     let d = max_distance(&warm.state, &cold.state);
+    eprintln!("fallback against cold: {d:e}");
     assert!(d <= 1e-6, "fallback and cold solve differ by {d:e}");
 }
 
 #[test]
 fn a_slow_but_converging_warm_start_is_kept() {
     let model = strip();
-    // a large pattern change whose warm start converges in 11 iterations, its first three
+    // a large pattern change whose warm start converges in 10 iterations, its first three
     // residuals above the starting one: the hand-over rule (still above after eight) must
     // leave it alone
     let (logs, warm, cold) = warm_then_cold(&model, (20.0, 60.0), (0.0, 30.0));
@@ -97,5 +109,6 @@ fn a_slow_but_converging_warm_start_is_kept() {
     assert!(r.len() > 5);
     assert!(r[1..4].iter().all(|v| *v >= r[0]), "not a near miss: {r:?}");
     let d = max_distance(&warm.state, &cold.state);
+    eprintln!("warm against cold: {d:e}");
     assert!(d <= 1e-6, "warm and cold solve differ by {d:e}");
 }

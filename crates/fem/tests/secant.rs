@@ -1,0 +1,138 @@
+//! Secant-accelerated chord steps (docs/theory.md §6): after a Newton step lands within the
+//! window of the tolerance, Anderson-accelerated chord steps with the factorisation just made
+//! finish the solve, so that the next tangent is assembled and factorised only at the
+//! converged state. On a sequence of warm-started solves they must reach the same equilibria
+//! as plain Newton (and as cold solves) with fewer factorisations.
+
+mod common;
+
+use common::max_distance;
+use lce_fem::model::{ShellModel, ShellState};
+use lce_fem::solver::{Equilibrium, Newton, NewtonSettings, SolveStatus};
+
+fn strip() -> ShellModel {
+    common::clamped_strip((30.0, 4.0), (30, 2), (-0.1, 0.0), 0.0)
+}
+
+/// Pattern k: a lit root band whose edge moves outwards by a fraction of a cell per step, as
+/// MMA iterates drift.
+fn pattern(model: &ShellModel, k: usize) -> Vec<f64> {
+    let edge = 10.0 + 0.4 * k as f64;
+    model
+        .mesh
+        .cell_centroids()
+        .iter()
+        .map(|c| 1.0 / (1.0 + ((c[0] - edge) / 1.5).exp()))
+        .collect()
+}
+
+/// Warm-started solve of pattern `k` from `start`, the equilibrium of pattern k − 1, whose
+/// factorisation is made afresh so that every variant starts from the same one.
+fn warm_solve(
+    model: &ShellModel,
+    settings: NewtonSettings,
+    start: &ShellState,
+    k: usize,
+) -> (Equilibrium, usize, usize) {
+    let mut newton = Newton::new(model, settings);
+    let scales = model.element_scales(&pattern(model, k - 1), 1.0);
+    newton.assembler.evaluate(model, start, &scales, 1.0, true);
+    newton.linear.factorize_tangent(&newton.assembler).unwrap();
+    let before = newton.linear.timings.factorisations;
+    newton.reuse_factorisation = true;
+    let mut final_reference = 0.0;
+    let eq = newton
+        .solve(model, &pattern(model, k), Some(start), &mut |log| {
+            final_reference = log.reference
+        })
+        .unwrap();
+    assert_eq!(eq.status, SolveStatus::Converged);
+    assert_eq!(
+        eq.load_steps, 1,
+        "pattern {k}: the warm start must not fall back"
+    );
+    // the accepted state meets the tolerance, |r| ≤ tol · max(λ|f_ref|, √Σ|f_e|²)
+    let scales = model.element_scales(&pattern(model, k), 1.0);
+    let ev = newton
+        .assembler
+        .evaluate(model, &eq.state, &scales, 1.0, false);
+    let r = ev.residual.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let bound = settings.tolerance * final_reference.max(ev.element_force_norm);
+    assert!(r <= bound, "pattern {k}: residual {r:e} above {bound:e}");
+    (
+        eq,
+        newton.linear.timings.factorisations - before,
+        newton.total_secant_steps,
+    )
+}
+
+#[test]
+fn secant_steps_reach_the_same_equilibria_with_fewer_factorisations() {
+    let model = strip();
+    let plain = NewtonSettings {
+        tolerance: 1e-10,
+        secant_steps: 0,
+        ..Default::default()
+    };
+    let secant = NewtonSettings {
+        secant_steps: 6,
+        ..plain
+    };
+    let mut state = Newton::new(&model, plain)
+        .solve(&model, &pattern(&model, 0), None, &mut |_| {})
+        .unwrap()
+        .state;
+    let (mut f_plain, mut f_secant, mut steps) = (0, 0, 0);
+    for k in 1..8 {
+        let (a, fa, sa) = warm_solve(&model, plain, &state, k);
+        let (b, fb, sb) = warm_solve(&model, secant, &state, k);
+        assert_eq!(sa, 0);
+        let cold = Newton::new(&model, plain)
+            .solve(&model, &pattern(&model, k), None, &mut |_| {})
+            .unwrap();
+        let (d_plain, d_cold) = (
+            max_distance(&a.state, &b.state),
+            max_distance(&b.state, &cold.state),
+        );
+        assert!(
+            d_plain < 1e-6 && d_cold < 1e-6,
+            "pattern {k}: {d_plain:e} {d_cold:e}"
+        );
+        eprintln!(
+            "pattern {k}: factorisations {fa} plain, {fb} with {sb} secant steps; final residuals {:.1e} / {:.1e}",
+            a.final_residual, b.final_residual
+        );
+        f_plain += fa;
+        f_secant += fb;
+        steps += sb;
+        state = a.state;
+    }
+    eprintln!("factorisations: {f_plain} plain, {f_secant} with {steps} secant steps");
+    assert!(steps > 0, "no secant step was taken");
+    assert!(f_secant < f_plain, "{f_secant} against {f_plain}");
+}
+
+#[test]
+fn a_closed_window_leaves_plain_newton_unchanged() {
+    let model = strip();
+    let plain = NewtonSettings {
+        tolerance: 1e-10,
+        secant_steps: 0,
+        ..Default::default()
+    };
+    let closed = NewtonSettings {
+        secant_steps: 6,
+        secant_window: 0.0,
+        ..plain
+    };
+    let start = Newton::new(&model, plain)
+        .solve(&model, &pattern(&model, 0), None, &mut |_| {})
+        .unwrap()
+        .state;
+    let (a, fa, _) = warm_solve(&model, plain, &start, 1);
+    let (b, fb, sb) = warm_solve(&model, closed, &start, 1);
+    assert_eq!(sb, 0);
+    assert_eq!(fa, fb);
+    assert_eq!(a.iterations, b.iterations);
+    assert_eq!(a.state, b.state);
+}
