@@ -978,7 +978,17 @@ impl Refiner {
         .map_err(|e| failed(&e))?;
         let (ev, _, best) =
             optimise::reported_design(&mut self.pb, &state).map_err(|e| failed(&e.error))?;
-        let best_iteration = best.unwrap_or(state.iteration + 1);
+        // the reported design is the kept best one, or else the last design: after the last
+        // update (iteration + 1), unless the run stopped on the target distance, which stops
+        // before updating, so that its last design is the one iteration `state.iteration`
+        // evaluated
+        let stopped_before_update = matches!(
+            stop,
+            lce_opt::driver::StopReason::Converged {
+                criterion: "distance to the target"
+            }
+        );
+        let best_iteration = best.unwrap_or(state.iteration + usize::from(!stopped_before_update));
         let energies = self.pb.newton.assembler.element_energies().to_vec();
         let (status, code) = optimise::status_of(&stop);
         let stop_text = match &stop {
