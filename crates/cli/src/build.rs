@@ -215,6 +215,7 @@ pub fn newton_settings(d: &Design) -> lce_fem::solver::NewtonSettings {
         line_search: d.solver.line_search,
         min_step: d.solver.min_step,
         symmetric_tangent: None,
-        ..Default::default()
+        secant_steps: d.solver.secant_steps,
+        secant_window: d.solver.secant_window,
     }
 }

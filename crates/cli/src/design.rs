@@ -6,7 +6,8 @@
 //! - `loads`: none;
 //! - `solver`: `load_steps` 10, `newton_tolerance` 1e-8, `max_newton_iterations` 25,
 //!   `line_search` true, `min_step` 1e-4 (the smallest load-factor increment that automatic
-//!   step cutting may reach, as a fraction of the full load);
+//!   step cutting may reach, as a fraction of the full load), `secant_steps` 6 and
+//!   `secant_window` 1e-4 (the secant-accelerated chord steps of docs/theory.md §6);
 //! - `filter.projection`: `eta` 0.5, `beta_max` 16;
 //! - `objective.transition_penalty` (path objective): 0.
 //!
@@ -470,6 +471,11 @@ pub struct Solver {
     pub line_search: bool,
     /// Smallest load-factor increment that step cutting may reach (default 1e-4).
     pub min_step: f64,
+    /// Secant-accelerated chord steps allowed after a Newton step, 0 to 50 (default 6; 0
+    /// turns them off).
+    pub secant_steps: usize,
+    /// Relative residual below which those steps are tried, in (0, 1) (default 1e-4).
+    pub secant_window: f64,
 }
 
 impl Default for Solver {
@@ -480,6 +486,8 @@ impl Default for Solver {
             max_newton_iterations: 25,
             line_search: true,
             min_step: 1e-4,
+            secant_steps: 6,
+            secant_window: 1e-4,
         }
     }
 }
@@ -1458,6 +1466,19 @@ fn validate(d: &Design, file: &Path) -> Check {
             format!("must be in (0, 1] (got {})", num(s.min_step)),
         );
     }
+    if s.secant_steps > 50 {
+        return c.fail(
+            "solver.secant_steps",
+            format!("must be in 0..=50 (got {})", s.secant_steps),
+        );
+    }
+    c.finite("solver.secant_window", s.secant_window)?;
+    if !(s.secant_window > 0.0 && s.secant_window < 1.0) {
+        return c.fail(
+            "solver.secant_window",
+            format!("must be in (0, 1) (got {})", num(s.secant_window)),
+        );
+    }
     Ok(())
 }
 
@@ -1802,12 +1823,14 @@ fn describe(d: &Design) -> String {
     let _ = writeln!(
         w,
         "solver:       {} load steps, Newton tolerance {}, at most {} iterations per step, \
-         line search {}, smallest step {}",
+         line search {}, smallest step {}, secant steps {} (window {})",
         sv.load_steps,
         num(sv.newton_tolerance),
         sv.max_newton_iterations,
         if sv.line_search { "on" } else { "off" },
-        num(sv.min_step)
+        num(sv.min_step),
+        sv.secant_steps,
+        num(sv.secant_window)
     );
     s
 }
@@ -2061,6 +2084,7 @@ mod tests {
         assert!(d.illumination.is_optimise());
         assert!(d.solver.line_search);
         assert_eq!(d.solver.min_step, 1e-4);
+        assert_eq!((d.solver.secant_steps, d.solver.secant_window), (6, 1e-4));
         let json = serde_json::to_string_pretty(&d).unwrap();
         let d2 = parse(&json).unwrap();
         assert_eq!(d, d2);
@@ -2372,6 +2396,14 @@ mod tests {
         msgs.push(expect_err(
             &with(&[("solver.newton_tolerance", json!(1.0))]),
             &["field 'solver.newton_tolerance'", "(0, 1)"],
+        ));
+        msgs.push(expect_err(
+            &with(&[("solver.secant_window", json!(0.0))]),
+            &["field 'solver.secant_window'", "(0, 1)"],
+        ));
+        msgs.push(expect_err(
+            &with(&[("solver.secant_steps", json!(51))]),
+            &["field 'solver.secant_steps'", "0..=50"],
         ));
         msgs.push(expect_err(
             &with(&[("mesh.nx", json!(100000)), ("mesh.ny", json!(100))]),

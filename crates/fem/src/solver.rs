@@ -83,6 +83,8 @@ pub struct Equilibrium {
     pub status: SolveStatus,
     pub load_steps: usize,
     pub iterations: usize,
+    /// Secant-accelerated chord steps of this solve (not counted in `iterations`).
+    pub secant_steps: usize,
     pub final_residual: f64,
     pub energy: f64,
     pub time_assembly: Duration,
@@ -238,6 +240,7 @@ impl Newton {
         }
         let f_ref = self.reference_force(model, illumination).max(1e-300);
         self.time_assembly = Duration::ZERO;
+        let secant_before = self.total_secant_steps;
         let reuse = std::mem::take(&mut self.reuse_factorisation) && self.linear.is_factorized();
         if let Some(s0) = start {
             let mut state = s0.clone();
@@ -259,6 +262,7 @@ impl Newton {
                     status: SolveStatus::Converged,
                     load_steps: 1,
                     iterations: residuals.len(),
+                    secant_steps: self.total_secant_steps - secant_before,
                     final_residual: *residuals.last().unwrap_or(&0.0),
                     energy,
                     time_assembly: self.time_assembly,
@@ -266,7 +270,9 @@ impl Newton {
             }
         }
         self.predictor_memory = None;
-        self.load_stepping(model, illumination, f_ref, log)
+        let mut eq = self.load_stepping(model, illumination, f_ref, log)?;
+        eq.secant_steps = self.total_secant_steps - secant_before;
+        Ok(eq)
     }
 
     fn load_stepping(
@@ -335,6 +341,7 @@ impl Newton {
                         },
                         load_steps: steps,
                         iterations,
+                        secant_steps: 0,
                         final_residual,
                         energy,
                         time_assembly: self.time_assembly,
@@ -348,6 +355,7 @@ impl Newton {
             status: SolveStatus::Converged,
             load_steps: steps,
             iterations,
+            secant_steps: 0,
             final_residual,
             energy,
             time_assembly: self.time_assembly,

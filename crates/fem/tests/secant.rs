@@ -66,22 +66,33 @@ fn warm_solve(
     )
 }
 
-#[test]
-fn secant_steps_reach_the_same_equilibria_with_fewer_factorisations() {
-    let model = strip();
-    let plain = NewtonSettings {
+/// Plain Newton at a tolerance two digits below the default, so that equilibria compare to
+/// 1e-6.
+fn plain() -> NewtonSettings {
+    NewtonSettings {
         tolerance: 1e-10,
         secant_steps: 0,
         ..Default::default()
-    };
+    }
+}
+
+/// The cold-solved equilibrium of pattern 0.
+fn first_equilibrium(model: &ShellModel) -> ShellState {
+    Newton::new(model, plain())
+        .solve(model, &pattern(model, 0), None, &mut |_| {})
+        .unwrap()
+        .state
+}
+
+#[test]
+fn secant_steps_reach_the_same_equilibria_with_fewer_factorisations() {
+    let model = strip();
+    let plain = plain();
     let secant = NewtonSettings {
         secant_steps: 6,
         ..plain
     };
-    let mut state = Newton::new(&model, plain)
-        .solve(&model, &pattern(&model, 0), None, &mut |_| {})
-        .unwrap()
-        .state;
+    let mut state = first_equilibrium(&model);
     let (mut f_plain, mut f_secant, mut steps) = (0, 0, 0);
     for k in 1..8 {
         let (a, fa, sa) = warm_solve(&model, plain, &state, k);
@@ -115,20 +126,13 @@ fn secant_steps_reach_the_same_equilibria_with_fewer_factorisations() {
 #[test]
 fn a_closed_window_leaves_plain_newton_unchanged() {
     let model = strip();
-    let plain = NewtonSettings {
-        tolerance: 1e-10,
-        secant_steps: 0,
-        ..Default::default()
-    };
+    let plain = plain();
     let closed = NewtonSettings {
         secant_steps: 6,
         secant_window: 0.0,
         ..plain
     };
-    let start = Newton::new(&model, plain)
-        .solve(&model, &pattern(&model, 0), None, &mut |_| {})
-        .unwrap()
-        .state;
+    let start = first_equilibrium(&model);
     let (a, fa, _) = warm_solve(&model, plain, &start, 1);
     let (b, fb, sb) = warm_solve(&model, closed, &start, 1);
     assert_eq!(sb, 0);
