@@ -26,16 +26,17 @@ fn pattern(model: &ShellModel, k: usize) -> Vec<f64> {
         .collect()
 }
 
-/// Warm-started solve of pattern `k` from `start`, the equilibrium of pattern k − 1, whose
+/// Warm-started solve of pattern `k` from `start`, the equilibrium of pattern `from`, whose
 /// factorisation is made afresh so that every variant starts from the same one.
 fn warm_solve(
     model: &ShellModel,
     settings: NewtonSettings,
     start: &ShellState,
+    from: usize,
     k: usize,
 ) -> (Equilibrium, usize, usize) {
     let mut newton = Newton::new(model, settings);
-    let scales = model.element_scales(&pattern(model, k - 1), 1.0);
+    let scales = model.element_scales(&pattern(model, from), 1.0);
     newton.assembler.evaluate(model, start, &scales, 1.0, true);
     newton.linear.factorize_tangent(&newton.assembler).unwrap();
     let before = newton.linear.timings.factorisations;
@@ -95,8 +96,8 @@ fn secant_steps_reach_the_same_equilibria_with_fewer_factorisations() {
     let mut state = first_equilibrium(&model);
     let (mut f_plain, mut f_secant, mut steps) = (0, 0, 0);
     for k in 1..8 {
-        let (a, fa, sa) = warm_solve(&model, plain, &state, k);
-        let (b, fb, sb) = warm_solve(&model, secant, &state, k);
+        let (a, fa, sa) = warm_solve(&model, plain, &state, k - 1, k);
+        let (b, fb, sb) = warm_solve(&model, secant, &state, k - 1, k);
         assert_eq!(sa, 0);
         let cold = Newton::new(&model, plain)
             .solve(&model, &pattern(&model, k), None, &mut |_| {})
@@ -133,10 +134,34 @@ fn a_closed_window_leaves_plain_newton_unchanged() {
         ..plain
     };
     let start = first_equilibrium(&model);
-    let (a, fa, _) = warm_solve(&model, plain, &start, 1);
-    let (b, fb, sb) = warm_solve(&model, closed, &start, 1);
+    let (a, fa, _) = warm_solve(&model, plain, &start, 0, 1);
+    let (b, fb, sb) = warm_solve(&model, closed, &start, 0, 1);
     assert_eq!(sb, 0);
     assert_eq!(fa, fb);
     assert_eq!(a.iterations, b.iterations);
     assert_eq!(a.state, b.state);
+}
+
+#[test]
+fn steps_that_do_not_converge_hand_back_to_newton() {
+    // a window wide enough to try the steps from far-off iterates, where the chord map with
+    // a stale factorisation diverges: the best iterate is kept and Newton goes on from it,
+    // to the same equilibrium as a cold solve
+    let model = strip();
+    let wide = NewtonSettings {
+        secant_steps: 6,
+        secant_window: 0.5,
+        ..plain()
+    };
+    let start = first_equilibrium(&model);
+    let (eq, factorisations, steps) = warm_solve(&model, wide, &start, 0, 12);
+    let cold = Newton::new(&model, plain())
+        .solve(&model, &pattern(&model, 12), None, &mut |_| {})
+        .unwrap();
+    let d = max_distance(&eq.state, &cold.state);
+    eprintln!("pattern 12 from 0: {factorisations} factorisations, {steps} secant steps, {d:e} from the cold solve");
+    // more steps than one run allows: an earlier run ended without converging and Newton
+    // took over from its best iterate (10 steps in 3 factorised iterations when written)
+    assert!(steps > wide.secant_steps, "{steps} secant steps");
+    assert!(d < 1e-6, "{d:e}");
 }
