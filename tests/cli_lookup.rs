@@ -107,13 +107,12 @@ fn lookup_at_intermediate_ratios_reaches_the_targets() {
     // the reported best iteration: a row of history.csv whose J matches the reported error
     // (L = 60), or the design after the last row's update, which a stop on the target
     // distance does not make (it stops before updating)
-    let hist = std::fs::read_to_string(refined.join("history.csv")).unwrap();
-    let n_rows = hist.lines().count() - 1;
+    let objectives = common::history_objectives(&refined.join("history.csv"));
+    let n_rows = objectives.len();
     let best = res["best_iteration"].as_u64().unwrap() as usize;
     let stop = res["stop"].as_str().unwrap();
     if best <= n_rows {
-        let row = hist.lines().nth(best).unwrap();
-        let j: f64 = row.split(',').nth(1).unwrap().parse().unwrap();
+        let j = objectives[best - 1];
         let err = res["error"].as_f64().unwrap();
         assert!(
             (60.0 * j.max(0.0).sqrt() - err).abs() < 1e-5,

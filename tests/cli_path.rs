@@ -4,6 +4,8 @@
 //! what the strip can reach, and the 30 × 2 mesh cannot tune them: errors of 1–3 % of L are
 //! printed, not asserted. The shipped six-target design is held to 1 % in cli_path_design.rs.
 
+mod common;
+
 use std::process::Command;
 
 fn design(gamma: f64) -> String {
@@ -56,9 +58,7 @@ fn run(gamma: f64, tag: &str) -> serde_json::Value {
             serde_json::from_str(&std::fs::read_to_string(sub.join("result.json")).unwrap())
                 .unwrap();
         if let Some(it) = r["best_iteration"].as_u64() {
-            let hist = std::fs::read_to_string(sub.join("history.csv")).unwrap();
-            let row = hist.lines().nth(it as usize).unwrap();
-            let j: f64 = row.split(',').nth(1).unwrap().parse().unwrap();
+            let j = common::history_objectives(&sub.join("history.csv"))[it as usize - 1];
             let reported = r["objective"].as_f64().unwrap();
             // the report re-solves the kept design from another start: both equilibria meet
             // the Newton tolerance (1e-8 of the reference force) but are not the same state,

@@ -43,6 +43,19 @@ fn median(mut v: Vec<f64>) -> f64 {
     }
 }
 
+/// The value after `name` on the command line, parsed, if the flag is given with a value.
+fn flag<T: std::str::FromStr>(args: &[String], name: &str) -> anyhow::Result<Option<T>>
+where
+    T::Err: std::error::Error + Send + Sync + 'static,
+{
+    args.iter()
+        .position(|a| a == name)
+        .and_then(|i| args.get(i + 1))
+        .map(|v| v.parse())
+        .transpose()
+        .map_err(Into::into)
+}
+
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let path = PathBuf::from(
@@ -51,37 +64,23 @@ fn main() -> anyhow::Result<()> {
             .cloned()
             .unwrap_or_else(|| "designs/pinch.json".into()),
     );
-    let refine: usize = args
-        .iter()
-        .position(|a| a == "--refine")
-        .and_then(|i| args.get(i + 1))
-        .map(|v| v.parse())
-        .transpose()?
-        .unwrap_or(1);
+    let refine: usize = flag(&args, "--refine")?.unwrap_or(1);
     let text = std::fs::read_to_string(&path)?;
     let mut d = design::parse_design(&text, &path).map_err(|e| anyhow::anyhow!("{e}"))?;
     d.mesh.nx *= refine;
     d.mesh.ny *= refine;
+    if let Some(k) = flag(&args, "--secant")? {
+        d.solver.secant_steps = k;
+    }
+    if let Some(w) = flag(&args, "--secant-window")? {
+        d.solver.secant_window = w;
+    }
     let opt = d
         .optimizer
         .clone()
         .ok_or_else(|| anyhow::anyhow!("{}: no optimizer", path.display()))?;
     let beta_max = d.filter.as_ref().map_or(16.0, |f| f.projection.beta_max);
     let mut pb = problem(&path, &d, 1.0).map_err(|e| e.error)?;
-    if let Some(k) = args
-        .iter()
-        .position(|a| a == "--secant")
-        .and_then(|i| args.get(i + 1))
-    {
-        pb.newton.settings.secant_steps = k.parse()?;
-    }
-    if let Some(w) = args
-        .iter()
-        .position(|a| a == "--secant-window")
-        .and_then(|i| args.get(i + 1))
-    {
-        pb.newton.settings.secant_window = w.parse()?;
-    }
     let mut settings = driver_settings(&opt, beta_max);
     let n = pb.model.n_cells();
     println!(

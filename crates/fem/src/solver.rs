@@ -100,6 +100,15 @@ pub struct PredictorMemory {
     pub step_norm: f64,
 }
 
+impl PredictorMemory {
+    /// Add a correction made after the predictor (a Newton step or secant steps).
+    fn add(&mut self, v: &[f64]) {
+        for (a, d) in self.correction.iter_mut().zip(v) {
+            *a += d;
+        }
+    }
+}
+
 /// Residual norms after the last warm start's predictor, relative to the reference force:
 /// the first-order step alone, and with the remembered second-order correction added.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -391,7 +400,6 @@ impl Newton {
         let s = self.settings;
         let scales = model.element_scales(illumination, lambda);
         let base_reference = (f_ref * lambda).max(1e-300);
-        let reference = base_reference;
         let mut residuals = Vec::new();
         let mut energy0 = None;
         // a warm start learns its predictor's second-order error for the next one
@@ -425,7 +433,7 @@ impl Newton {
             let fresh_tangent = it > 0 || (predictor_lambda.is_none() && !reuse_first);
             // reference: the applied load, floored by the element force scale so that the
             // tolerance never asks for less than the round-off of the assembly
-            let reference = reference.max(ev.element_force_norm);
+            let reference = base_reference.max(ev.element_force_norm);
             let small = rn <= s.tolerance * reference || rn <= self.noise_floor;
             if rn > 1e6 * residuals[0].max(reference) {
                 return Ok((false, residuals));
@@ -485,9 +493,7 @@ impl Newton {
                     step_norm: norm(&delta),
                 });
             } else if let Some(m) = learned.as_mut() {
-                for (a, d) in m.correction.iter_mut().zip(&delta) {
-                    *a += d;
-                }
+                m.add(&delta);
             }
             *state = trial;
             // with the tangent just factorised still a good one, a nearly converged iterate
@@ -497,9 +503,7 @@ impl Newton {
                     self.secant_chord(model, state, &scales, lambda, base_reference)
                 {
                     if let Some(m) = learned.as_mut() {
-                        for (a, d) in m.correction.iter_mut().zip(&increment) {
-                            *a += d;
-                        }
+                        m.add(&increment);
                     }
                     *state = better;
                 }
@@ -528,8 +532,8 @@ impl Newton {
         lambda: f64,
         base_reference: f64,
     ) -> Option<(ShellState, Vec<f64>)> {
-        let s = self.settings;
-        let converged = |rn: f64, force_norm: f64, floor: f64| {
+        let (s, floor) = (self.settings, self.noise_floor);
+        let converged = |rn: f64, force_norm: f64| {
             rn <= s.tolerance * base_reference.max(force_norm) || rn <= floor
         };
         let t = Instant::now();
@@ -537,8 +541,7 @@ impl Newton {
         self.count_assembly(t);
         let r0 = norm(&ev.residual);
         let window = s.secant_window * base_reference.max(ev.element_force_norm);
-        if !r0.is_finite() || r0 > window || converged(r0, ev.element_force_norm, self.noise_floor)
-        {
+        if !r0.is_finite() || r0 > window || converged(r0, ev.element_force_norm) {
             return None;
         }
         let mut f: Vec<f64> = ev.residual.iter().map(|r| -r).collect();
@@ -579,7 +582,7 @@ impl Newton {
             if rn < best_r {
                 best = Some((rn, y, increment.clone()));
             }
-            if converged(rn, ev.element_force_norm, self.noise_floor) || rn > 10.0 * best_r {
+            if converged(rn, ev.element_force_norm) || rn > 10.0 * best_r {
                 break;
             }
             f = ev.residual.iter().map(|r| -r).collect();

@@ -77,10 +77,10 @@ fn plain() -> NewtonSettings {
     }
 }
 
-/// The cold-solved equilibrium of pattern 0.
-fn first_equilibrium(model: &ShellModel) -> ShellState {
+/// The cold-solved (plain Newton) equilibrium of pattern `k`.
+fn cold(model: &ShellModel, k: usize) -> ShellState {
     Newton::new(model, plain())
-        .solve(model, &pattern(model, 0), None, &mut |_| {})
+        .solve(model, &pattern(model, k), None, &mut |_| {})
         .unwrap()
         .state
 }
@@ -93,18 +93,15 @@ fn secant_steps_reach_the_same_equilibria_with_fewer_factorisations() {
         secant_steps: 6,
         ..plain
     };
-    let mut state = first_equilibrium(&model);
+    let mut state = cold(&model, 0);
     let (mut f_plain, mut f_secant, mut steps) = (0, 0, 0);
     for k in 1..8 {
         let (a, fa, sa) = warm_solve(&model, plain, &state, k - 1, k);
         let (b, fb, sb) = warm_solve(&model, secant, &state, k - 1, k);
         assert_eq!(sa, 0);
-        let cold = Newton::new(&model, plain)
-            .solve(&model, &pattern(&model, k), None, &mut |_| {})
-            .unwrap();
         let (d_plain, d_cold) = (
             max_distance(&a.state, &b.state),
-            max_distance(&b.state, &cold.state),
+            max_distance(&b.state, &cold(&model, k)),
         );
         assert!(
             d_plain < 1e-6 && d_cold < 1e-6,
@@ -133,7 +130,7 @@ fn a_closed_window_leaves_plain_newton_unchanged() {
         secant_window: 0.0,
         ..plain
     };
-    let start = first_equilibrium(&model);
+    let start = cold(&model, 0);
     let (a, fa, _) = warm_solve(&model, plain, &start, 0, 1);
     let (b, fb, sb) = warm_solve(&model, closed, &start, 0, 1);
     assert_eq!(sb, 0);
@@ -153,12 +150,9 @@ fn steps_that_do_not_converge_hand_back_to_newton() {
         secant_window: 0.5,
         ..plain()
     };
-    let start = first_equilibrium(&model);
+    let start = cold(&model, 0);
     let (eq, factorisations, steps) = warm_solve(&model, wide, &start, 0, 12);
-    let cold = Newton::new(&model, plain())
-        .solve(&model, &pattern(&model, 12), None, &mut |_| {})
-        .unwrap();
-    let d = max_distance(&eq.state, &cold.state);
+    let d = max_distance(&eq.state, &cold(&model, 12));
     eprintln!("pattern 12 from 0: {factorisations} factorisations, {steps} secant steps, {d:e} from the cold solve");
     // more steps than one run allows: an earlier run ended without converging and Newton
     // took over from its best iterate (10 steps in 3 factorised iterations when written)
