@@ -227,6 +227,11 @@ fn main() -> anyhow::Result<()> {
         100.0 * filter / design_it
     );
     println!(
+        "  update: {:.2} interior-point iterations per update, {} fallbacks to stage 2",
+        state.mma.workspace.interior_point_iterations as f64 / iters,
+        state.mma.workspace.fallbacks
+    );
+    println!(
         "update share: {:.1} % (target <= 25 %)",
         100.0 * update / (iters * design_it)
     );

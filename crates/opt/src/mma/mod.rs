@@ -33,7 +33,7 @@ use crate::OptError;
 
 /// Options of the Clarabel subproblem solver.
 ///
-/// Defaults: stage-1 tolerances 1e-1 (Clarabel only has to identify the
+/// Defaults: stage-1 tolerances 3e-1 (Clarabel only has to identify the
 /// active set and approximate multipliers; the Newton polish then solves the
 /// subproblem to ~1e-14, see the `socp` module docs for the measurements
 /// behind this choice), fallback tolerance 1e-9, QDLDL, no equilibration
@@ -78,10 +78,10 @@ pub struct ClarabelOptions {
 impl Default for ClarabelOptions {
     fn default() -> Self {
         Self {
-            tol_gap_abs: 1e-1,
-            tol_gap_rel: 1e-1,
-            tol_feas: 1e-1,
-            tol_ktratio: 1e-1,
+            tol_gap_abs: 3e-1,
+            tol_gap_rel: 3e-1,
+            tol_feas: 3e-1,
+            tol_ktratio: 3e-1,
             fallback_tol: 1e-9,
             max_iter: 100,
             equilibrate: false,

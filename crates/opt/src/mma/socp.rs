@@ -23,10 +23,29 @@
 //!
 //! so `p/(U − x) = (p/t) · 1/(1 − cU ξ) ≤ (p/t) ŵ`. Objective and constraints
 //! are then linear in `(ξ, ŵ, v̂, y, z)` with non-negative coefficients on
-//! `ŵ, v̂`, so the epigraph inequalities are tight at the optimum. The problem
-//! has `3n + m + 1` variables, `2n` cones independent of `m`, a diagonal `P`
-//! holding `d_i` and one non-negative cone for the `m` constraints, the
-//! `2n` bounds `α ≤ x ≤ β` and `y, z ≥ 0`.
+//! `ŵ, v̂`, so the epigraph inequalities are tight at the optimum. The
+//! quadratic penalty `½ d_i y_i²` gets an epigraph variable too,
+//! `r_i ≥ ½ D_i ỹ_i²` (scaled `ỹ`, `D_i` below), written
+//! `(r_i + 1, r_i − 1, √(2 D_i) ỹ_i) ∈ SOC(3)`, so that Clarabel's `P` is
+//! empty. The problem has `3n + 2m + 1` variables, `2n + m` cones (the `2n`
+//! of the reciprocal terms, independent of `m`, and one per penalty) and one
+//! non-negative cone for the `m` constraints, the `2n` bounds `α ≤ x ≤ β`
+//! and `y, z ≥ 0`.
+//!
+//! # Why `P = 0`
+//!
+//! With a structurally non-empty `P` Clarabel starts from the solution of one
+//! joint system for `(x, z)` and sets `s = −z`; with `P = 0` it takes the
+//! primal start `(x, s)` from `b` and the dual start `z` from `q` separately
+//! (its LP initialisation). Our data put the two starts on different scales
+//! (the primal cone slacks are of order 1 at the expansion point, the dual
+//! ones of order of the costs), and the separate start suits them better.
+//! Measured in session 6 at the then stage-1 tolerance 1e-1, interior-point
+//! iterations per update with `½ d y²` in `P` / in a cone: 5.38 / 4.89 on
+//! `designs/pinch.json`, 6.27 / 5.19 on `pinch-s08.json`, 4.74 / 3.99 on
+//! `tip.json`, 5.39 / 4.49 on the 4× pinch mesh. The random `bench_mma`
+//! subproblems go the other way at m = 3 (5 → 7 at n = 1 200, 4 → 6 at
+//! n = 4 800) and are unchanged at m = 1 (3).
 //!
 //! Scaling (so that the data keep magnitude ≈ 1 from one MMA iteration to
 //! the next, which makes Clarabel's own equilibration unnecessary; it is off
@@ -71,8 +90,8 @@
 //! the square root of the interior-point parameter (module `polish`), so
 //! Clarabel is used to find the *active set and multipliers*, and the
 //! Newton polish makes the solution exact. Clarabel therefore runs with a
-//! loose tolerance (`ClarabelOptions::tol_*`, default 1e-1: multipliers to
-//! about one digit, inside the basin of the polish's Newton method, which
+//! loose tolerance (`ClarabelOptions::tol_*`, default 3e-1: multipliers to
+//! within tens of per cent, inside the basin of the polish's Newton method, which
 //! also revises the active set where Clarabel left a constraint undecided);
 //! only if the polish is rejected is the same solver re-run with
 //! `ClarabelOptions::fallback_tol` (default 1e-9) and polished again. The
@@ -88,9 +107,18 @@
 //! 5.4 / 6.0 / 4.8 on `tip.json` and 8.4 / 7.7 / 6.3 on `pinch-s08.json`,
 //! every update polished at stage 1 (largest subproblem KKT residual
 //! 9e-14), and 3–5 iterations on the `bench_mma` subproblems (4–6 at 1e-2),
-//! all polished. 1e-1 is the default since then: the stage-1 answer only
-//! has to fix the active set, and the fallback keeps the result exact when
-//! it does not.
+//! all polished. 1e-1 was the default from then to session 6: the stage-1
+//! answer only has to fix the active set, and the fallback keeps the result
+//! exact when it does not. Session 6, with `P = 0` (above), 1e-1 / 3e-1:
+//! 4.89 / 4.30 iterations on `pinch.json` (no fallback either way), 5.19 /
+//! 4.16 on `pinch-s08.json` (2 / 3 fallbacks in 200 updates) and 3.99 /
+//! 3.44 on `tip.json` (none). At 3e-1 Clarabel still takes the relative gap
+//! from 10²–10³ at its start down by three decades; session 4 declined 3e-1
+//! and 1 together, with the reason that at a gap of 1, or after two
+//! interior-point iterations, the polish rather than Clarabel does the
+//! solving. That holds for 1, which stays declined; 3e-1 is the default since
+//! session 6, because the update has to fall below a Newton iteration of the
+//! 4× mesh for issue 4's two targets to hold together (docs/performance.md).
 //!
 //! # Solver reuse
 //!
@@ -128,6 +156,10 @@ pub struct ClarabelWorkspace {
     pub builds: usize,
     /// Number of in-place data updates done so far.
     pub updates: usize,
+    /// Interior-point iterations of all solves so far (both stages).
+    pub interior_point_iterations: usize,
+    /// Solves whose stage-1 answer could not be polished (and ran stage 2).
+    pub fallbacks: usize,
 }
 
 struct Cached {
@@ -151,6 +183,8 @@ impl std::fmt::Debug for ClarabelWorkspace {
             .field("cached", &self.cached.as_ref().map(|c| (c.n, c.m)))
             .field("builds", &self.builds)
             .field("updates", &self.updates)
+            .field("interior_point_iterations", &self.interior_point_iterations)
+            .field("fallbacks", &self.fallbacks)
             .finish()
     }
 }
@@ -169,23 +203,29 @@ struct Layout {
 }
 
 impl Layout {
+    /// `(ξ, ŵ, v̂)` per design variable, then `ỹ`, `z̃` and the epigraph
+    /// variables `r_i ≥ ½ D_i ỹ_i²` of the quadratic penalty.
     fn nvar(&self) -> usize {
-        3 * self.n + self.m + 1
+        3 * self.n + 2 * self.m + 1
     }
     /// Size of the single non-negative cone: m constraints, 2n bounds, m+1 signs.
     fn n_nonneg(&self) -> usize {
         2 * self.m + 2 * self.n + 1
     }
     fn nrows(&self) -> usize {
-        self.n_nonneg() + 6 * self.n
+        self.n_nonneg() + 6 * self.n + 3 * self.m
     }
     fn cone_base(&self, j: usize) -> usize {
         self.n_nonneg() + 6 * j
     }
+    /// First row of the cone of the penalty epigraph of `ỹ_i`.
+    fn penalty_base(&self, i: usize) -> usize {
+        self.n_nonneg() + 6 * self.n + 3 * i
+    }
     fn cones(&self) -> Vec<SupportedConeT<f64>> {
-        let mut cones = Vec::with_capacity(1 + 2 * self.n);
+        let mut cones = Vec::with_capacity(1 + 2 * self.n + self.m);
         cones.push(SupportedConeT::NonnegativeConeT(self.n_nonneg()));
-        for _ in 0..2 * self.n {
+        for _ in 0..2 * self.n + self.m {
             cones.push(SupportedConeT::SecondOrderConeT(3));
         }
         cones
@@ -195,7 +235,7 @@ impl Layout {
     /// order is the one produced by [`Values::fill`].
     fn a_pattern(&self) -> (Vec<usize>, Vec<usize>) {
         let (n, m) = (self.n, self.m);
-        let nnz = 6 * n + 2 * n * (m + 2) + 2 * m + m + 1;
+        let nnz = 6 * n + 2 * n * (m + 2) + 3 * m + m + 1 + 2 * m;
         let mut colptr = Vec::with_capacity(self.nvar() + 1);
         let mut rowval = Vec::with_capacity(nnz);
         colptr.push(0);
@@ -221,37 +261,33 @@ impl Layout {
         }
         // y_i
         for i in 0..m {
-            rowval.extend_from_slice(&[i, m + 2 * n + i]);
+            rowval.extend_from_slice(&[i, m + 2 * n + i, self.penalty_base(i) + 2]);
             colptr.push(rowval.len());
         }
         // z
         rowval.extend(0..m);
         rowval.push(2 * m + 2 * n);
         colptr.push(rowval.len());
+        // r_i
+        for i in 0..m {
+            let base = self.penalty_base(i);
+            rowval.extend_from_slice(&[base, base + 1]);
+            colptr.push(rowval.len());
+        }
         debug_assert_eq!(rowval.len(), nnz);
         (colptr, rowval)
     }
 
-    /// CSC pattern of the (upper triangular, diagonal) `P`: the `y` block.
-    fn p_pattern(&self) -> (Vec<usize>, Vec<usize>) {
-        let y0 = 3 * self.n;
-        let mut colptr = Vec::with_capacity(self.nvar() + 1);
-        let mut rowval = Vec::with_capacity(self.m);
-        for col in 0..self.nvar() {
-            colptr.push(rowval.len());
-            if col >= y0 && col < y0 + self.m {
-                rowval.push(col);
-            }
-        }
-        colptr.push(rowval.len());
-        (colptr, rowval)
+    /// `P = 0`: the problem is linear over its cones (module docs, "Why
+    /// P = 0").
+    fn p_empty(&self) -> CscMatrix<f64> {
+        CscMatrix::zeros((self.nvar(), self.nvar()))
     }
 }
 
 /// Numerical data of the cone program plus the scalings needed to map the
 /// solution back.
 struct Values {
-    p_nz: Vec<f64>,
     q: Vec<f64>,
     a_nz: Vec<f64>,
     b: Vec<f64>,
@@ -312,7 +348,7 @@ impl Values {
         let kappa_z = s0 / sub.a0;
 
         // A values, in the order of Layout::a_pattern.
-        let mut a_nz = Vec::with_capacity(6 * n + 2 * n * (m + 2) + 3 * m + 1);
+        let mut a_nz = Vec::with_capacity(6 * n + 2 * n * (m + 2) + 6 * m + 1);
         for j in 0..n {
             let cu = h[j] / t[j];
             let cl = h[j] / tau[j];
@@ -330,13 +366,18 @@ impl Values {
             }
             a_nz.extend_from_slice(&[-1.0, -1.0]);
         }
+        // ½ d_i y_i² / s0 = ½ D_i ỹ_i² with D_i = d_i κ_i² / s0, bounded by r_i
         for i in 0..m {
-            a_nz.extend_from_slice(&[-kappa[i] / sigma[i], -1.0]);
+            let big_d = sub.d[i] * kappa[i] * kappa[i] * inv_s0;
+            a_nz.extend_from_slice(&[-kappa[i] / sigma[i], -1.0, -(2.0 * big_d).sqrt()]);
         }
         for i in 0..m {
             a_nz.push(-sub.a[i] * kappa_z / sigma[i]);
         }
         a_nz.push(-1.0);
+        for _ in 0..m {
+            a_nz.extend_from_slice(&[-1.0, -1.0]);
+        }
 
         // b
         let mut b = Vec::with_capacity(lay.nrows());
@@ -353,6 +394,9 @@ impl Values {
         for _ in 0..n {
             b.extend_from_slice(&[1.0, -1.0, 2.0, 1.0, -1.0, 2.0]);
         }
+        for _ in 0..m {
+            b.extend_from_slice(&[1.0, -1.0, 0.0]);
+        }
 
         // q and P
         let mut q = Vec::with_capacity(lay.nvar());
@@ -367,12 +411,9 @@ impl Values {
             q.push(sub.c[i] * kappa[i] * inv_s0);
         }
         q.push(sub.a0 * kappa_z * inv_s0);
-        let p_nz: Vec<f64> = (0..m)
-            .map(|i| sub.d[i] * kappa[i] * kappa[i] * inv_s0)
-            .collect();
+        q.resize(lay.nvar(), 1.0);
 
         Self {
-            p_nz,
             q,
             a_nz,
             b,
@@ -436,14 +477,12 @@ pub fn solve_clarabel(
         let upd = |r: Result<(), clarabel::solver::implementations::default::DataUpdateError>| {
             r.map_err(|e| OptError::Subproblem(format!("Clarabel data update failed: {e}")))
         };
-        upd(solver.update_P(&vals.p_nz))?;
         upd(solver.update_q(&vals.q))?;
         upd(solver.update_A(&vals.a_nz))?;
         upd(solver.update_b(&vals.b))?;
         ws.updates += 1;
     } else {
-        let (pc, pr) = lay.p_pattern();
-        let pmat = CscMatrix::new(lay.nvar(), lay.nvar(), pc, pr, vals.p_nz.clone());
+        let pmat = lay.p_empty();
         let (ac, ar) = lay.a_pattern();
         let amat = CscMatrix::new(lay.nrows(), lay.nvar(), ac, ar, vals.a_nz.clone());
         let settings = clarabel_settings(opts)?;
@@ -468,6 +507,7 @@ pub fn solve_clarabel(
         Err(_) => true,
     };
     if needs_fallback && opts.fallback_tol < opts.tol_gap_rel {
+        ws.fallbacks += 1;
         let stage1 = cached.solver.settings().clone();
         let stage2 = tighten(&stage1, opts.fallback_tol);
         cached
@@ -495,6 +535,7 @@ pub fn solve_clarabel(
     if !opts.reuse_solver {
         ws.cached = None;
     }
+    ws.interior_point_iterations += iterations as usize;
     let mut sol = result?;
     sol.iterations = iterations;
     sol.solve_time = start.elapsed().as_secs_f64();
