@@ -329,7 +329,7 @@ impl Newton {
                 energy = self.assembler.element_energies().iter().sum();
                 searching = false;
                 if residuals.len() <= 6 {
-                    dl = (dl * 1.5).min(2.0 * base);
+                    dl = (dl * 3.0).min(10.0 * base);
                 }
             } else if s.line_search && !searching {
                 // retry the same increment with the line search before cutting it

@@ -105,22 +105,25 @@ fn newton_converges_quadratically_near_the_solution() {
     // With no external moments the solver factorises the symmetric part of the tangent (its
     // skew part vanishes at equilibrium); Newton must still converge quadratically.
     use lce_fem::solver::{Newton, NewtonSettings};
+    // One full-load Newton solve from the equilibrium under 0.99 of the light, so that the
+    // iterations do not depend on how the load-stepping schedule splits the load.
     let model = model(16, 2);
+    let settings = NewtonSettings {
+        load_steps: 4,
+        tolerance: 1e-14,
+        max_iterations: 40,
+        // plain Newton: the secant steps would finish the last iterations instead
+        secant_steps: 0,
+        ..Default::default()
+    };
+    let near = Newton::new(&model, settings.clone())
+        .solve(&model, &vec![0.99; model.n_cells()], None, &mut |_| {})
+        .unwrap();
+    assert_eq!(near.status, lce_fem::solver::SolveStatus::Converged);
     let illum = vec![1.0; model.n_cells()];
-    let mut newton = Newton::new(
-        &model,
-        NewtonSettings {
-            load_steps: 4,
-            tolerance: 1e-14,
-            max_iterations: 40,
-            // plain Newton: the secant steps would finish the last iterations instead
-            secant_steps: 0,
-            ..Default::default()
-        },
-    );
     let mut last = Vec::new();
-    let eq = newton
-        .solve(&model, &illum, None, &mut |s| {
+    let eq = Newton::new(&model, settings)
+        .solve(&model, &illum, Some(&near.state), &mut |s| {
             if s.converged {
                 last = s.residuals.clone();
             }
@@ -128,15 +131,15 @@ fn newton_converges_quadratically_near_the_solution() {
         .unwrap();
     assert_eq!(eq.status, lce_fem::solver::SolveStatus::Converged);
     // orders p_k = log(r_{k+1}/r_k) / log(r_k/r_{k-1}) over the iterations whose residuals
-    // are well above round-off (1e-11 of the first) and below 1e-2 of it (asymptotic range)
+    // are well above round-off (1e-9 of the first; the last residual, 4e-11 of the first,
+    // sits at the round-off floor). The start is close enough for the whole sequence to be
+    // in the asymptotic range: 1.2e-2, 1.4e-3, 2.5e-5, 4.5e-9 give orders 1.9 and 2.2.
     let r0 = last[0];
-    let rs: Vec<f64> = last.iter().copied().filter(|r| *r > 1e-11 * r0).collect();
-    let mut orders = Vec::new();
-    for w in rs.windows(3) {
-        if w[0] < 1e-2 * r0 {
-            orders.push((w[2] / w[1]).ln() / (w[1] / w[0]).ln());
-        }
-    }
+    let rs: Vec<f64> = last.iter().copied().filter(|r| *r > 1e-9 * r0).collect();
+    let orders: Vec<f64> = rs
+        .windows(3)
+        .map(|w| (w[2] / w[1]).ln() / (w[1] / w[0]).ln())
+        .collect();
     eprintln!("residuals {last:?} orders {orders:?}");
     assert!(
         !orders.is_empty(),
