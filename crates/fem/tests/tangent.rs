@@ -116,7 +116,7 @@ fn newton_converges_quadratically_near_the_solution() {
         secant_steps: 0,
         ..Default::default()
     };
-    let near = Newton::new(&model, settings.clone())
+    let near = Newton::new(&model, settings)
         .solve(&model, &vec![0.99; model.n_cells()], None, &mut |_| {})
         .unwrap();
     assert_eq!(near.status, lce_fem::solver::SolveStatus::Converged);
