@@ -73,6 +73,11 @@ fn cases() -> Vec<(&'static str, MmaSubproblem)> {
     // min–max settings: a_i = 1, d_i = 0 for the first two of three
     let s = MmaSettings::min_max(2, 3, 1000.0);
     out.push(("min-max", random_subproblem(300, 3, 4, &s, 6)));
+    // a cheap penalty (c_i = 1e-3, d_i = 1): the constraints are relaxed, y > 0, so the
+    // epigraph cone of ½ d y² is active
+    let mut s = MmaSettings::new(2);
+    s.c = vec![1e-3; 2];
+    out.push(("cheap-penalty", random_subproblem(300, 2, 3, &s, 7)));
     out
 }
 
@@ -83,10 +88,13 @@ fn clarabel_solution_satisfies_subproblem_kkt() {
         let sol = solve_clarabel(&sub, &ClarabelOptions::default(), &mut ws).unwrap();
         let r = sub.kkt_residual(&sol.x, &sol.mult);
         eprintln!(
-            "{name} m={}: status {}, {} ipm iterations, subproblem KKT ‖r‖₂ = {:.2e}, ‖r‖∞ = {:.2e}, λ = {:?}",
-            sub.m, sol.status, sol.iterations, r.norm2, r.max, sol.mult.lambda
+            "{name} m={}: status {}, {} ipm iterations, subproblem KKT ‖r‖₂ = {:.2e}, ‖r‖∞ = {:.2e}, λ = {:?}, y = {:?}",
+            sub.m, sol.status, sol.iterations, r.norm2, r.max, sol.mult.lambda, sol.mult.y
         );
         assert!(sol.status.ends_with("+polished"), "{}", sol.status);
+        if name == "cheap-penalty" {
+            assert!(sol.mult.y.iter().all(|y| *y > 1e-4), "y = {:?}", sol.mult.y);
+        }
         assert!(r.norm2 < 1e-6, "{name}: KKT residual {}", r.norm2);
         // the unpolished interior-point solution at a tight tolerance:
         // multipliers agree with the polished ones, x only to ~1e-3 (see the
@@ -121,6 +129,15 @@ fn clarabel_solution_satisfies_subproblem_kkt() {
         );
         assert!(dx < 1e-3, "{name}: raw x differs by {dx}");
         assert!(dl < 1e-4 * lmax, "{name}: raw λ differs by {dl}");
+        let dy = raw
+            .mult
+            .y
+            .iter()
+            .zip(&sol.mult.y)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        let ymax = sol.mult.y.iter().fold(1e-3f64, |a, b| a.max(*b));
+        assert!(dy < 1e-4 * ymax, "{name}: raw y differs by {dy}");
         // the polished point is optimal: no worse objective than the raw one
         // at equal feasibility
         let obj = |x: &[f64], m: &lce_opt::mma::MmaMultipliers| {

@@ -37,11 +37,10 @@
 //! With a structurally non-empty `P` Clarabel starts from the solution of one
 //! joint system for `(x, z)` and sets `s = −z`; with `P = 0` it takes the
 //! primal start `(x, s)` from `b` and the dual start `z` from `q` separately
-//! (its LP initialisation). Our data put the two starts on different scales
-//! (the primal cone slacks are of order 1 at the expansion point, the dual
-//! ones of order of the costs), and the separate start suits them better.
-//! Measured in session 6 at the then stage-1 tolerance 1e-1, interior-point
-//! iterations per update with `½ d y²` in `P` / in a cone: 5.38 / 4.89 on
+//! (its LP initialisation). We have not analysed why the separate start
+//! suits these subproblems better; the gain is measured. In session 6, at
+//! the then stage-1 tolerance 1e-1, interior-point iterations per update
+//! with `½ d y²` in `P` / in a cone: 5.38 / 4.89 on
 //! `designs/pinch.json`, 6.27 / 5.19 on `pinch-s08.json`, 4.74 / 3.99 on
 //! `tip.json`, 5.39 / 4.49 on the 4× pinch mesh. The random `bench_mma`
 //! subproblems go the other way at m = 3 (5 → 7 at n = 1 200, 4 → 6 at
@@ -235,7 +234,7 @@ impl Layout {
     /// order is the one produced by [`Values::fill`].
     fn a_pattern(&self) -> (Vec<usize>, Vec<usize>) {
         let (n, m) = (self.n, self.m);
-        let nnz = 6 * n + 2 * n * (m + 2) + 3 * m + m + 1 + 2 * m;
+        let nnz = 6 * n + 2 * n * (m + 2) + 6 * m + 1;
         let mut colptr = Vec::with_capacity(self.nvar() + 1);
         let mut rowval = Vec::with_capacity(nnz);
         colptr.push(0);
