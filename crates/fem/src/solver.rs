@@ -53,6 +53,18 @@ impl Default for NewtonSettings {
     }
 }
 
+/// Where a load increment starts: the converged state's load factor, for the increment's
+/// first (Euler) step with the tangent there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IncrementStart {
+    /// Load factor at which the state is in equilibrium.
+    pub load: f64,
+    /// The linear solver already holds the tangent of this state and load factorised (the
+    /// previous increment converged here), so the first step neither assembles nor
+    /// factorises it again.
+    pub factorised: bool,
+}
+
 /// One accepted or rejected increment, for logs.
 #[derive(Debug, Clone)]
 pub struct StepLog {
@@ -301,6 +313,7 @@ impl Newton {
         let mut final_residual = 0.0;
         let mut energy = 0.0;
         let mut searching = false;
+        let mut tangent_at_state = false;
         while lambda < 1.0 - 1e-14 {
             let target = (lambda + dl).min(1.0);
             let mut trial = state.clone();
@@ -310,9 +323,14 @@ impl Newton {
                 &mut trial,
                 target,
                 f_ref,
-                Some(lambda),
+                Some(IncrementStart {
+                    load: lambda,
+                    factorised: tangent_at_state,
+                }),
                 searching,
             )?;
+            // a converged increment ends with the tangent of its state factorised
+            tangent_at_state = ok;
             iterations += residuals.len();
             log(&StepLog {
                 load_factor: target,
@@ -382,7 +400,7 @@ impl Newton {
     /// Returns whether it converged and the residual norms per iteration. On convergence the
     /// last factorisation is that of the converged state (for adjoint solves).
     ///
-    /// `predictor_lambda`: the load factor at which `state` is in equilibrium. The first
+    /// `predictor`: the load factor at which `state` is in equilibrium. The first
     /// iteration then uses the tangent there (an Euler predictor): the tangent at the new
     /// load factor would carry the geometric stiffness of the not yet relaxed eigenstress
     /// (a strip whose contraction is still prevented is in tension), which wrecks the step.
@@ -394,7 +412,7 @@ impl Newton {
         state: &mut ShellState,
         lambda: f64,
         f_ref: f64,
-        predictor_lambda: Option<f64>,
+        predictor: Option<IncrementStart>,
         use_line_search: bool,
     ) -> Result<(bool, Vec<f64>), FemError> {
         let s = self.settings;
@@ -408,13 +426,15 @@ impl Newton {
         for it in 0..=s.max_iterations {
             let t = Instant::now();
             let reuse_first = std::mem::take(&mut self.reuse_first);
-            let ev = match predictor_lambda {
+            let ev = match predictor {
                 _ if it == 0 && reuse_first => self
                     .assembler
                     .evaluate(model, state, &scales, lambda, false),
-                Some(l0) if it == 0 => {
-                    let s0 = model.element_scales(illumination, l0);
-                    self.assembler.evaluate(model, state, &s0, l0, true);
+                Some(start) if it == 0 => {
+                    if !start.factorised {
+                        let s0 = model.element_scales(illumination, start.load);
+                        self.assembler.evaluate(model, state, &s0, start.load, true);
+                    }
                     self.assembler
                         .evaluate(model, state, &scales, lambda, false)
                 }
@@ -427,10 +447,11 @@ impl Newton {
             if !rn.is_finite() {
                 return Ok((false, residuals));
             }
-            if !(it == 0 && reuse_first) {
+            let factorised = reuse_first || predictor.is_some_and(|p| p.factorised);
+            if !(it == 0 && factorised) {
                 self.linear.factorize_tangent(&self.assembler)?;
             }
-            let fresh_tangent = it > 0 || (predictor_lambda.is_none() && !reuse_first);
+            let fresh_tangent = it > 0 || (predictor.is_none() && !reuse_first);
             // reference: the applied load, floored by the element force scale so that the
             // tolerance never asks for less than the round-off of the assembly
             let reference = base_reference.max(ev.element_force_norm);

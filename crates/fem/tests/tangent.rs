@@ -149,6 +149,40 @@ fn newton_converges_quadratically_near_the_solution() {
 }
 
 #[test]
+fn load_increments_reuse_the_factorisation_the_previous_one_ended_with() {
+    // An increment's first (Euler) step uses the tangent of the converged state it starts
+    // from; the previous increment ended by factorising exactly that tangent, so plain
+    // Newton factorises once per iteration except at the first iteration of every attempt
+    // that follows a converged one.
+    use lce_fem::solver::{Newton, NewtonSettings, SolveStatus};
+    let model = model(16, 2);
+    let mut newton = Newton::new(
+        &model,
+        NewtonSettings {
+            load_steps: 20,
+            secant_steps: 0,
+            ..Default::default()
+        },
+    );
+    let mut attempts = Vec::new();
+    let eq = newton
+        .solve(&model, &vec![1.0; model.n_cells()], None, &mut |s| {
+            attempts.push(s.converged)
+        })
+        .unwrap();
+    assert_eq!(eq.status, SolveStatus::Converged);
+    let reused = attempts.windows(2).filter(|w| w[0]).count();
+    eprintln!(
+        "{} attempts {attempts:?}, {} iterations, {} factorisations",
+        attempts.len(),
+        eq.iterations,
+        newton.linear.timings.factorisations
+    );
+    assert!(reused >= 2, "{attempts:?}");
+    assert_eq!(newton.linear.timings.factorisations, eq.iterations - reused);
+}
+
+#[test]
 fn assembly_is_bitwise_identical_for_one_and_two_threads() {
     let model = model(12, 4);
     let mut rng = rand::rngs::StdRng::seed_from_u64(5);
