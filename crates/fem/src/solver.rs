@@ -389,6 +389,13 @@ impl Newton {
         })
     }
 
+    /// The residual test of convergence: |r| ≤ tolerance × reference, or |r| at the
+    /// round-off floor (`noise_floor`). `reference` is the applied load floored by the
+    /// element force scale (see `newton_at`).
+    fn residual_converged(&self, rn: f64, reference: f64) -> bool {
+        rn <= self.settings.tolerance * reference || rn <= self.noise_floor
+    }
+
     /// Add the assembly time since `t` to this solve's and to the running total.
     fn count_assembly(&mut self, t: Instant) {
         let dt = t.elapsed();
@@ -455,7 +462,7 @@ impl Newton {
             // reference: the applied load, floored by the element force scale so that the
             // tolerance never asks for less than the round-off of the assembly
             let reference = base_reference.max(ev.element_force_norm);
-            let small = rn <= s.tolerance * reference || rn <= self.noise_floor;
+            let small = self.residual_converged(rn, reference);
             if rn > 1e6 * residuals[0].max(reference) {
                 return Ok((false, residuals));
             }
@@ -553,16 +560,16 @@ impl Newton {
         lambda: f64,
         base_reference: f64,
     ) -> Option<(ShellState, Vec<f64>)> {
-        let (s, floor) = (self.settings, self.noise_floor);
-        let converged = |rn: f64, force_norm: f64| {
-            rn <= s.tolerance * base_reference.max(force_norm) || rn <= floor
-        };
+        let s = self.settings;
         let t = Instant::now();
         let ev = self.assembler.evaluate(model, x, scales, lambda, false);
         self.count_assembly(t);
         let r0 = norm(&ev.residual);
         let window = s.secant_window * base_reference.max(ev.element_force_norm);
-        if !r0.is_finite() || r0 > window || converged(r0, ev.element_force_norm) {
+        if !r0.is_finite()
+            || r0 > window
+            || self.residual_converged(r0, base_reference.max(ev.element_force_norm))
+        {
             return None;
         }
         let mut f: Vec<f64> = ev.residual.iter().map(|r| -r).collect();
@@ -603,7 +610,9 @@ impl Newton {
             if rn < best_r {
                 best = Some((rn, y, increment.clone()));
             }
-            if converged(rn, ev.element_force_norm) || rn > 10.0 * best_r {
+            if self.residual_converged(rn, base_reference.max(ev.element_force_norm))
+                || rn > 10.0 * best_r
+            {
                 break;
             }
             f = ev.residual.iter().map(|r| -r).collect();
