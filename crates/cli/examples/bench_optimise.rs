@@ -15,7 +15,8 @@
 //! sum of the design iterations over the sum of the medians of those three, each design
 //! iteration paired with the Newton iterations right after it, so that the load from other
 //! processes on a shared machine, which drifts over seconds to minutes, falls on both alike.
-//! Also printed: the median of the per-iteration ratios, the ratio per 10 iterations, and
+//! Also printed: the median of the per-iteration ratios, the ratio per 10 iterations, the
+//! first design iteration's (the load-stepped solve from the flat state) and the others', and
 //! the estimator used until session 5 (mean design iteration of a chunk of 10 over the
 //! fastest of the three Newton iterations after the chunk, which sets a mean that includes
 //! the slow moments against a minimum that excludes them).
@@ -98,14 +99,25 @@ fn main() -> anyhow::Result<()> {
     let (mut old_ratios, mut old_spent, mut old_equivalent) = (Vec::new(), 0.0, 0.0);
     let (mut ref_assembly, mut ref_numeric, mut ref_solve) = (Vec::new(), Vec::new(), Vec::new());
     let mut ref_residual = Vec::new();
+    // per design iteration (as `pairs`): the factorisations and interior-point iterations it
+    // used
+    let mut counts: Vec<(usize, usize)> = Vec::new();
     let t0 = Instant::now();
     let stop = loop {
         settings.max_iterations = (state.iteration + 1).min(opt.max_iterations);
         let first = logs.len();
+        let before = (
+            pb.newton.linear.timings.factorisations,
+            state.mma.workspace.interior_point_iterations,
+        );
         let stop = driver::optimise(&mut pb, &settings, &mut state, &mut |log, _| {
             logs.push(log.clone());
             true
         })?;
+        let used = (
+            pb.newton.linear.timings.factorisations - before.0,
+            state.mma.workspace.interior_point_iterations - before.1,
+        );
         // Newton iterations at the current equilibrium (the factorisation held already)
         if let (Some(log), Some(ws), Some(il)) = (
             logs[first..].last(),
@@ -132,6 +144,7 @@ fn main() -> anyhow::Result<()> {
                 three.push(ts);
             }
             pairs.push((log.seconds, median(three.clone())));
+            counts.push(used);
             if logs.len().is_multiple_of(10) {
                 for _ in 0..3 {
                     let t = Instant::now();
@@ -252,6 +265,37 @@ fn main() -> anyhow::Result<()> {
         median(pairs.iter().map(|p| p.0 / p.1).collect()),
         per_ten.join(" ")
     );
+    // per 20 design iterations: where the time goes, in Newton iterations
+    println!("  per 20 design iterations (in Newton iterations: design iteration, equilibrium, update; factorisations and interior-point iterations per design iteration):");
+    for (k, c) in pairs.chunks(20).enumerate() {
+        let range = 20 * k..20 * k + c.len();
+        let equivalent: f64 = c.iter().map(|p| p.1).sum();
+        let l = &logs[range.clone()];
+        let n = c.len() as f64;
+        let per = |f: fn(&IterationLog) -> f64| l.iter().map(f).sum::<f64>() / equivalent;
+        let (fact, ipm) = counts[range.clone()]
+            .iter()
+            .fold((0, 0), |a, c| (a.0 + c.0, a.1 + c.1));
+        println!(
+            "    {:>3}-{:<3} {:.2} = equilibrium {:.2} + update {:.2} (+ adjoint); {:.2} factorisations, {:.2} interior-point iterations",
+            range.start + 1,
+            range.end,
+            per(|l| l.seconds),
+            per(|l| l.fem_s),
+            per(|l| l.update_s),
+            fact as f64 / n,
+            ipm as f64 / n
+        );
+    }
+    if let Some(((first_t, first_n), rest)) = pairs.split_first() {
+        let (t, r) = rest.iter().fold((0.0, 0.0), |a, p| (a.0 + p.0, a.1 + p.1));
+        println!(
+            "  first design iteration (from the flat state): {:.2} Newton iterations; the \
+             others: {:.2} on average",
+            first_t / first_n,
+            t / r
+        );
+    }
     println!(
         "  earlier estimator (chunk mean over the fastest of three after the chunk): {:.2} on \
          average, chunk median {:.2}",
