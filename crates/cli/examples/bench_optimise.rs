@@ -44,6 +44,13 @@ fn median(mut v: Vec<f64>) -> f64 {
     }
 }
 
+/// Design iterations over Newton iterations, summed over `pairs` of (design iteration,
+/// Newton iteration timed after it).
+fn ratio(pairs: &[(f64, f64)]) -> f64 {
+    let (t, r) = pairs.iter().fold((0.0, 0.0), |a, p| (a.0 + p.0, a.1 + p.1));
+    t / r
+}
+
 /// The value after `name` on the command line, parsed, if the flag is given with a value.
 fn flag<T: std::str::FromStr>(args: &[String], name: &str) -> anyhow::Result<Option<T>>
 where
@@ -208,7 +215,7 @@ fn main() -> anyhow::Result<()> {
         "Newton iteration of this mesh: {:.2} ms (median of the {} timed, three after each \
          design iteration; medians: assembly {:.2}, numeric factorisation {:.2}, solve {:.2}; \
          residual-only assembly {:.2})",
-        ms(median(references.clone())),
+        ms(median(references)),
         nref,
         ms(median(ref_assembly)),
         ms(median(ref_numeric)),
@@ -248,20 +255,15 @@ fn main() -> anyhow::Result<()> {
         "update share: {:.1} % (target <= 25 %)",
         100.0 * update / (iters * design_it)
     );
-    let spent: f64 = pairs.iter().map(|p| p.0).sum();
-    let equivalent: f64 = references.iter().sum();
     let per_ten: Vec<String> = pairs
         .chunks(10)
-        .map(|c| {
-            let (t, r) = c.iter().fold((0.0, 0.0), |a, p| (a.0 + p.0, a.1 + p.1));
-            format!("{:.2}", t / r)
-        })
+        .map(|c| format!("{:.2}", ratio(c)))
         .collect();
     println!(
         "design iteration / Newton iteration: {:.2} on average (target <= 4; sum of the design \
          iterations over the sum of the Newton iterations timed after each); median of the \
          per-iteration ratios {:.2}; per 10 iterations: {}",
-        spent / equivalent,
+        ratio(&pairs),
         median(pairs.iter().map(|p| p.0 / p.1).collect()),
         per_ten.join(" ")
     );
@@ -288,12 +290,11 @@ fn main() -> anyhow::Result<()> {
         );
     }
     if let Some(((first_t, first_n), rest)) = pairs.split_first() {
-        let (t, r) = rest.iter().fold((0.0, 0.0), |a, p| (a.0 + p.0, a.1 + p.1));
         println!(
             "  first design iteration (from the flat state): {:.2} Newton iterations; the \
              others: {:.2} on average",
             first_t / first_n,
-            t / r
+            ratio(rest)
         );
     }
     println!(

@@ -983,6 +983,20 @@ impl Checker<'_> {
             self.fail(field, format!("must be > 0 (got {v})"))
         }
     }
+    /// A finite fraction in (0, 1], or in (0, 1) when `open` (1 excluded).
+    fn fraction(&self, field: &str, v: f64, open: bool) -> Check {
+        self.finite(field, v)?;
+        let (ok, range) = if open {
+            (v > 0.0 && v < 1.0, "(0, 1)")
+        } else {
+            (v > 0.0 && v <= 1.0, "(0, 1]")
+        };
+        if ok {
+            Ok(())
+        } else {
+            self.fail(field, format!("must be in {range} (got {})", num(v)))
+        }
+    }
     fn vec3(&self, field: &str, v: &Vec3) -> Check {
         for (i, c) in v.iter().enumerate() {
             self.finite(&format!("{field}[{i}]"), *c)?;
@@ -1390,21 +1404,9 @@ fn validate(d: &Design, file: &Path) -> Check {
     // constraints
     if let Some(k) = &d.constraints {
         let s = k.illuminated_fraction_max;
-        c.finite("constraints.illuminated_fraction_max", s)?;
-        if !(s > 0.0 && s <= 1.0) {
-            return c.fail(
-                "constraints.illuminated_fraction_max",
-                format!("must be in (0, 1] (got {})", num(s)),
-            );
-        }
+        c.fraction("constraints.illuminated_fraction_max", s, false)?;
         if let Some(nd) = k.non_discreteness_max {
-            c.finite("constraints.non_discreteness_max", nd)?;
-            if !(nd > 0.0 && nd <= 1.0) {
-                return c.fail(
-                    "constraints.non_discreteness_max",
-                    format!("must be in (0, 1] (got {})", num(nd)),
-                );
-            }
+            c.fraction("constraints.non_discreteness_max", nd, false)?;
             if d.optimizer.as_ref().map(|o| o.method) == Some(OptimizerMethod::Oc) {
                 return c.fail(
                     "constraints.non_discreteness_max",
@@ -1418,13 +1420,7 @@ fn validate(d: &Design, file: &Path) -> Check {
     if let Some(f) = &d.filter {
         c.positive("filter.radius", f.radius)?;
         let eta = f.projection.eta;
-        c.finite("filter.projection.eta", eta)?;
-        if !(eta > 0.0 && eta < 1.0) {
-            return c.fail(
-                "filter.projection.eta",
-                format!("must be in (0, 1) (got {})", num(eta)),
-            );
-        }
+        c.fraction("filter.projection.eta", eta, true)?;
         let b = f.projection.beta_max;
         c.finite("filter.projection.beta_max", b)?;
         if b < 1.0 {
@@ -1439,46 +1435,22 @@ fn validate(d: &Design, file: &Path) -> Check {
     if let Some(o) = &d.optimizer {
         c.count("optimizer.max_iterations", o.max_iterations, 1)?;
         c.positive("optimizer.tolerance", o.tolerance)?;
-        c.finite("optimizer.move_limit", o.move_limit)?;
-        if !(o.move_limit > 0.0 && o.move_limit <= 1.0) {
-            return c.fail(
-                "optimizer.move_limit",
-                format!("must be in (0, 1] (got {})", num(o.move_limit)),
-            );
-        }
+        c.fraction("optimizer.move_limit", o.move_limit, false)?;
     }
 
     // solver
     let s = &d.solver;
     c.count("solver.load_steps", s.load_steps, 1)?;
-    c.finite("solver.newton_tolerance", s.newton_tolerance)?;
-    if !(s.newton_tolerance > 0.0 && s.newton_tolerance < 1.0) {
-        return c.fail(
-            "solver.newton_tolerance",
-            format!("must be in (0, 1) (got {})", num(s.newton_tolerance)),
-        );
-    }
+    c.fraction("solver.newton_tolerance", s.newton_tolerance, true)?;
     c.count("solver.max_newton_iterations", s.max_newton_iterations, 1)?;
-    c.finite("solver.min_step", s.min_step)?;
-    if !(s.min_step > 0.0 && s.min_step <= 1.0) {
-        return c.fail(
-            "solver.min_step",
-            format!("must be in (0, 1] (got {})", num(s.min_step)),
-        );
-    }
+    c.fraction("solver.min_step", s.min_step, false)?;
     if s.secant_steps > 50 {
         return c.fail(
             "solver.secant_steps",
             format!("must be in 0..=50 (got {})", s.secant_steps),
         );
     }
-    c.finite("solver.secant_window", s.secant_window)?;
-    if !(s.secant_window > 0.0 && s.secant_window < 1.0) {
-        return c.fail(
-            "solver.secant_window",
-            format!("must be in (0, 1) (got {})", num(s.secant_window)),
-        );
-    }
+    c.fraction("solver.secant_window", s.secant_window, true)?;
     Ok(())
 }
 
