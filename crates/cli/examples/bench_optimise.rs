@@ -2,10 +2,15 @@
 //! performance target), measured in one process.
 //!
 //! Run: `cargo run --release -p lce-design --example bench_optimise -- [DESIGN.json]
-//! [--refine K] [--secant K] [--secant-window W]` (default designs/pinch.json).
+//! [--refine K] [--secant K] [--secant-window W] [--no-coarse] [--trace]` (default
+//! designs/pinch.json).
 //! `--refine K` divides every cell into K × K (`--refine 2` is the 4× finer mesh);
 //! `--secant K` sets the secant-accelerated chord steps allowed after a Newton step (0 turns
-//! them off) and `--secant-window W` the relative residual below which they are tried.
+//! them off) and `--secant-window W` the relative residual below which they are tried;
+//! `--no-coarse` turns the coarse-mesh start of cold solves off (`solver.coarse_start`), and
+//! `--trace` prints one line per design iteration (Newton iterations, factorisations,
+//! interior-point iterations, and the design iteration, equilibrium and update in Newton
+//! iterations) to standard error.
 //!
 //! The optimisation runs exactly as `lce-design optimise` runs it, one design iteration per
 //! call of the driver. After each design iteration one Newton iteration of the same mesh
@@ -83,6 +88,10 @@ fn main() -> anyhow::Result<()> {
     if let Some(w) = flag(&args, "--secant-window")? {
         d.solver.secant_window = w;
     }
+    if args.iter().any(|a| a == "--no-coarse") {
+        d.solver.coarse_start = false;
+    }
+    let trace = args.iter().any(|a| a == "--trace");
     let opt = d
         .optimizer
         .clone()
@@ -151,6 +160,23 @@ fn main() -> anyhow::Result<()> {
                 three.push(ts);
             }
             pairs.push((log.seconds, median(three.clone())));
+            if trace {
+                let newton_it = median(three.clone());
+                eprintln!(
+                    "iteration {:>3}: beta {:>4}, change {:.4}, {:>2} Newton iterations, {:>2} \
+                     factorisations, {:>2} interior-point iterations; in Newton iterations: \
+                     design iteration {:.2}, equilibrium {:.2}, update {:.2}",
+                    log.iteration,
+                    log.beta,
+                    log.change,
+                    log.newton_iterations,
+                    used.0,
+                    used.1,
+                    log.seconds / newton_it,
+                    log.fem_s / newton_it,
+                    log.update_s / newton_it
+                );
+            }
             counts.push(used);
             if logs.len().is_multiple_of(10) {
                 for _ in 0..3 {

@@ -219,3 +219,37 @@ pub fn newton_settings(d: &Design) -> lce_fem::solver::NewtonSettings {
         secant_window: d.solver.secant_window,
     }
 }
+
+/// The coarse-mesh start of a design's cold solves (docs/theory.md §6): the same design on a
+/// mesh with half the cells in each direction, with a coarse start of its own, as long as
+/// both cell counts are even and the halved ones at least 4. None if the mesh does not
+/// halve or the design's `solver.coarse_start` is off.
+pub fn coarse_start(
+    design: &Design,
+    model: &ShellModel,
+) -> Result<Option<lce_fem::coarse::CoarseStart>, lce_fem::FemError> {
+    if !design.solver.coarse_start {
+        return Ok(None);
+    }
+    let (nx, ny) = (design.mesh.nx, design.mesh.ny);
+    if nx % 2 != 0 || ny % 2 != 0 || nx / 2 < 4 || ny / 2 < 4 {
+        return Ok(None);
+    }
+    let mut coarse = design.clone();
+    coarse.mesh.nx /= 2;
+    coarse.mesh.ny /= 2;
+    let coarse_model = build(&coarse)?.model;
+    let inner = coarse_start(&coarse, &coarse_model)?;
+    lce_fem::coarse::CoarseStart::new(model, coarse_model, newton_settings(&coarse), inner)
+        .map(Some)
+}
+
+/// The Newton solver of a design's model: its `solver` settings and coarse-mesh start.
+pub fn newton(
+    design: &Design,
+    model: &ShellModel,
+) -> Result<lce_fem::solver::Newton, lce_fem::FemError> {
+    let mut newton = lce_fem::solver::Newton::new(model, newton_settings(design));
+    newton.coarse = coarse_start(design, model)?.map(Box::new);
+    Ok(newton)
+}

@@ -7,7 +7,8 @@
 //! - `solver`: `load_steps` 10, `newton_tolerance` 1e-8, `max_newton_iterations` 25,
 //!   `line_search` true, `min_step` 1e-4 (the smallest load-factor increment that automatic
 //!   step cutting may reach, as a fraction of the full load), `secant_steps` 6 and
-//!   `secant_window` 1e-4 (the secant-accelerated chord steps of docs/theory.md §6);
+//!   `secant_window` 1e-4 (the secant-accelerated chord steps of docs/theory.md §6),
+//!   `coarse_start` true (the coarse-mesh start of cold solves, same section);
 //! - `filter.projection`: `eta` 0.5, `beta_max` 16;
 //! - `objective.transition_penalty` (path objective): 0.
 //!
@@ -476,6 +477,9 @@ pub struct Solver {
     pub secant_steps: usize,
     /// Relative residual below which those steps are tried, in (0, 1) (default 1e-4).
     pub secant_window: f64,
+    /// Start cold solves from the equilibrium on a mesh with half the cells in each
+    /// direction (docs/theory.md §6), where the mesh halves (default true).
+    pub coarse_start: bool,
 }
 
 impl Default for Solver {
@@ -488,6 +492,7 @@ impl Default for Solver {
             min_step: 1e-4,
             secant_steps: 6,
             secant_window: 1e-4,
+            coarse_start: true,
         }
     }
 }
@@ -1795,14 +1800,15 @@ fn describe(d: &Design) -> String {
     let _ = writeln!(
         w,
         "solver:       {} load steps, Newton tolerance {}, at most {} iterations per step, \
-         line search {}, smallest step {}, secant steps {} (window {})",
+         line search {}, smallest step {}, secant steps {} (window {}), coarse-mesh start {}",
         sv.load_steps,
         num(sv.newton_tolerance),
         sv.max_newton_iterations,
         if sv.line_search { "on" } else { "off" },
         num(sv.min_step),
         sv.secant_steps,
-        num(sv.secant_window)
+        num(sv.secant_window),
+        if sv.coarse_start { "on" } else { "off" }
     );
     s
 }
@@ -2057,6 +2063,7 @@ mod tests {
         assert!(d.solver.line_search);
         assert_eq!(d.solver.min_step, 1e-4);
         assert_eq!((d.solver.secant_steps, d.solver.secant_window), (6, 1e-4));
+        assert!(d.solver.coarse_start);
         let json = serde_json::to_string_pretty(&d).unwrap();
         let d2 = parse(&json).unwrap();
         assert_eq!(d, d2);
@@ -2376,6 +2383,10 @@ mod tests {
         msgs.push(expect_err(
             &with(&[("solver.secant_steps", json!(51))]),
             &["field 'solver.secant_steps'", "0..=50"],
+        ));
+        msgs.push(expect_err(
+            &with(&[("solver.coarse_start", json!(1))]),
+            &["solver.coarse_start", "boolean"],
         ));
         msgs.push(expect_err(
             &with(&[("mesh.nx", json!(100000)), ("mesh.ny", json!(100))]),

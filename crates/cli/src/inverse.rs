@@ -749,7 +749,7 @@ pub fn lookup(
     let mut code = 0u8;
     for p in &plans {
         let r = p.r;
-        let mut newton = lce_fem::solver::Newton::new(model, crate::build::newton_settings(&d));
+        let mut newton = crate::build::newton(&d, model).map_err(failed)?;
         let eq = newton
             .solve(model, &p.level, None, &mut |_| {})
             .map_err(failed)?;

@@ -9,7 +9,7 @@ use std::time::Instant;
 
 use anyhow::Context;
 use clap::{Parser, Subcommand};
-use lce_fem::solver::{Newton, SolveStatus};
+use lce_fem::solver::SolveStatus;
 use serde_json::json;
 
 #[derive(Parser)]
@@ -281,7 +281,10 @@ fn simulate(path: &Path, pattern: Option<&Path>, out: Option<PathBuf>) -> Result
         model.n_cells(),
         model.n_equations
     );
-    let mut newton = Newton::new(model, build::newton_settings(&d));
+    let mut newton = build::newton(&d, model).map_err(|e| Failure {
+        code: 2,
+        error: anyhow::anyhow!("{}: {e}", path.display()),
+    })?;
     let t_fem = Instant::now();
     let eq = newton
         .solve(model, &level, None, &mut |s| {
@@ -307,6 +310,12 @@ fn simulate(path: &Path, pattern: Option<&Path>, out: Option<PathBuf>) -> Result
             error: anyhow::anyhow!("{}: {e}", path.display()),
         })?;
     let fem_s = t_fem.elapsed().as_secs_f64();
+    if eq.coarse_iterations > 0 {
+        eprintln!(
+            "  ({} Newton iterations on coarser meshes for the start, docs/theory.md §6)",
+            eq.coarse_iterations
+        );
+    }
     let energies = newton.assembler.element_energies().to_vec();
     output::write_outputs(
         &d,

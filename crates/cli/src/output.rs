@@ -65,7 +65,7 @@ pub fn write_outputs(
         "illuminated_fraction": stats.illuminated_fraction,
         "pattern_center": if stats.center[0].is_finite() { json!(stats.center) } else { Value::Null },
         "non_discreteness": stats.non_discreteness,
-        "newton": {"load_steps": eq.load_steps, "iterations": eq.iterations, "secant_steps": eq.secant_steps, "final_residual": eq.final_residual},
+        "newton": {"load_steps": eq.load_steps, "iterations": eq.iterations, "secant_steps": eq.secant_steps, "coarse_iterations": eq.coarse_iterations, "final_residual": eq.final_residual},
         "load_factor": eq.load_factor,
         "strain_energy": eq.energy,
         "timing": timing,

@@ -125,5 +125,11 @@ pub fn problem(path: &Path, d: &Design, beta: f64) -> Result<IlluminationProblem
         build::newton_settings(d),
     );
     pb.non_discreteness_max = d.constraints.as_ref().and_then(|c| c.non_discreteness_max);
+    pb.newton.coarse = build::coarse_start(d, &pb.model)
+        .map_err(|e| CommandError {
+            code: 2,
+            error: anyhow!("{}: {e}", path.display()),
+        })?
+        .map(Box::new);
     Ok(pb)
 }

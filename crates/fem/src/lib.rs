@@ -5,6 +5,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod assembly;
+pub mod coarse;
 pub mod corotational;
 pub mod element;
 pub mod error;

@@ -6,6 +6,7 @@ use std::time::{Duration, Instant};
 use rayon::prelude::*;
 
 use crate::assembly::{gather_nodes, Assembler, TangentForm};
+use crate::coarse::CoarseStart;
 use crate::corotational::Vec18;
 use crate::error::FemError;
 use crate::linear::LinearSolver;
@@ -97,6 +98,9 @@ pub struct Equilibrium {
     pub iterations: usize,
     /// Secant-accelerated chord steps of this solve (not counted in `iterations`).
     pub secant_steps: usize,
+    /// Newton iterations on the coarser meshes of a coarse-mesh start, all levels (not
+    /// counted in `iterations`; also those of a coarse start that failed).
+    pub coarse_iterations: usize,
     pub final_residual: f64,
     pub energy: f64,
     pub time_assembly: Duration,
@@ -160,6 +164,12 @@ pub struct Newton {
     pub predictor_memory: Option<PredictorMemory>,
     /// Both candidate predictor residuals of the last warm start, if it had a memory.
     pub last_predictor: Option<PredictorCheck>,
+    /// The coarse-mesh start of cold solves (docs/theory.md §6), if the model has one.
+    pub coarse: Option<Box<CoarseStart>>,
+    /// Abandon the next `newton_at` once its residual has stayed at or above the first for
+    /// eight iterations (set for warm and coarse starts, which have load stepping to fall
+    /// back on).
+    stall_exit: bool,
     /// Element forces at the reference state under unit actuation, f_t(X, 1): the force
     /// there is linear in the actuation scale, f_t(X, s) = s f_t(X, 1), so `reference_force`
     /// needs no assembly once these are known.
@@ -217,6 +227,8 @@ impl Newton {
             reuse_first: false,
             predictor_memory: None,
             last_predictor: None,
+            coarse: None,
+            stall_exit: false,
             unit_reference_forces: unit_reference_forces(model),
         }
     }
@@ -242,7 +254,8 @@ impl Newton {
 
     /// Solve for equilibrium at full load with illumination levels per cell, from `start`
     /// (the reference state if None). With a start state, the full load is tried first in
-    /// one increment and load stepping from the reference is the fallback.
+    /// one increment. Without one, or if that fails, the coarse-mesh start is tried if the
+    /// solver has one (`coarse`), and load stepping from the reference is the fallback.
     pub fn solve(
         &mut self,
         model: &ShellModel,
@@ -266,6 +279,7 @@ impl Newton {
         if let Some(s0) = start {
             let mut state = s0.clone();
             self.reuse_first = reuse;
+            self.stall_exit = reuse;
             let (ok, residuals) =
                 self.newton_at(model, illumination, &mut state, 1.0, f_ref, None, false)?;
             log(&StepLog {
@@ -284,6 +298,7 @@ impl Newton {
                     load_steps: 1,
                     iterations: residuals.len(),
                     secant_steps: self.total_secant_steps - secant_before,
+                    coarse_iterations: 0,
                     final_residual: *residuals.last().unwrap_or(&0.0),
                     energy,
                     time_assembly: self.time_assembly,
@@ -291,9 +306,71 @@ impl Newton {
             }
         }
         self.predictor_memory = None;
+        let coarse_iterations = match self.coarse_started(model, illumination, f_ref, log)? {
+            Ok(eq) => return Ok(eq),
+            Err(spent) => spent,
+        };
         let mut eq = self.load_stepping(model, illumination, f_ref, log)?;
         eq.secant_steps = self.total_secant_steps - secant_before;
+        eq.coarse_iterations = coarse_iterations;
         Ok(eq)
+    }
+
+    /// A cold solve started from the coarse-mesh equilibrium (docs/theory.md §6): the coarse
+    /// model is solved from its flat state (with its own coarse start, or by load stepping),
+    /// the state is prolongated to this mesh and Newton runs at full load from there. The
+    /// inner error holds the coarse Newton iterations spent when there is no coarse start
+    /// (0), or the coarse solve or the Newton iterations from it failed; the caller then
+    /// load-steps from the flat state.
+    fn coarse_started(
+        &mut self,
+        model: &ShellModel,
+        illumination: &[f64],
+        f_ref: f64,
+        log: &mut dyn FnMut(&StepLog),
+    ) -> Result<Result<Equilibrium, usize>, FemError> {
+        let Some(coarse) = self.coarse.as_mut() else {
+            return Ok(Err(0));
+        };
+        let level = coarse.restrict(illumination);
+        let before = coarse.newton.total_iterations;
+        let solved = coarse
+            .newton
+            .solve(&coarse.model, &level, None, &mut |_| {});
+        let spent = coarse.newton.total_iterations - before
+            + solved.as_ref().map_or(0, |eq| eq.coarse_iterations);
+        let eq = match solved {
+            Ok(eq) if eq.status == SolveStatus::Converged => eq,
+            _ => return Ok(Err(spent)),
+        };
+        let mut state = coarse.prolongate(model, &eq.state);
+        let secant_before = self.total_secant_steps;
+        self.reuse_first = false;
+        self.stall_exit = true;
+        let (ok, residuals) =
+            self.newton_at(model, illumination, &mut state, 1.0, f_ref, None, false)?;
+        log(&StepLog {
+            load_factor: 1.0,
+            increment: 1.0,
+            converged: ok,
+            residuals: residuals.clone(),
+            reference: f_ref,
+        });
+        if !ok {
+            return Ok(Err(spent));
+        }
+        Ok(Ok(Equilibrium {
+            state,
+            load_factor: 1.0,
+            status: SolveStatus::Converged,
+            load_steps: 1,
+            iterations: residuals.len(),
+            secant_steps: self.total_secant_steps - secant_before,
+            coarse_iterations: spent,
+            final_residual: *residuals.last().unwrap_or(&0.0),
+            energy: self.assembler.element_energies().iter().sum(),
+            time_assembly: self.time_assembly,
+        }))
     }
 
     fn load_stepping(
@@ -369,6 +446,7 @@ impl Newton {
                         load_steps: steps,
                         iterations,
                         secant_steps: 0,
+                        coarse_iterations: 0,
                         final_residual,
                         energy,
                         time_assembly: self.time_assembly,
@@ -383,6 +461,7 @@ impl Newton {
             load_steps: steps,
             iterations,
             secant_steps: 0,
+            coarse_iterations: 0,
             final_residual,
             energy,
             time_assembly: self.time_assembly,
@@ -429,6 +508,7 @@ impl Newton {
         let mut energy0 = None;
         // a warm start learns its predictor's second-order error for the next one
         let warm = self.reuse_first;
+        let stall_exit = std::mem::take(&mut self.stall_exit);
         let mut learned: Option<PredictorMemory> = None;
         for it in 0..=s.max_iterations {
             let t = Instant::now();
@@ -497,7 +577,7 @@ impl Newton {
             // converging: hand over to load stepping instead of using up the iterations (on
             // the 4x pinch mesh, starts that stayed above it for four or five iterations
             // still converged in 10 and 14)
-            if warm && it >= 8 && residuals[1..].iter().all(|r| *r >= residuals[0]) {
+            if stall_exit && it >= 8 && residuals[1..].iter().all(|r| *r >= residuals[0]) {
                 return Ok((false, residuals));
             }
             // rigid-body mode: a huge correction means the model is not supported
