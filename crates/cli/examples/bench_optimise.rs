@@ -273,8 +273,12 @@ fn main() -> anyhow::Result<()> {
         100.0 * filter / design_it
     );
     println!(
-        "  update: {:.2} interior-point iterations per update, {} fallbacks to stage 2",
+        "  update: {:.2} interior-point iterations per update ({:.2} per Clarabel solve; {} \
+         updates screened, without Clarabel), {} fallbacks to stage 2",
         state.mma.workspace.interior_point_iterations as f64 / iters,
+        state.mma.workspace.interior_point_iterations as f64
+            / (iters - state.mma.workspace.screened as f64).max(1.0),
+        state.mma.workspace.screened,
         state.mma.workspace.fallbacks
     );
     println!(

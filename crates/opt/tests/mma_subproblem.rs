@@ -177,3 +177,57 @@ fn reused_solver_matches_fresh_build() {
     assert_eq!(ws.builds, 1);
     assert_eq!(ws.updates, 3);
 }
+
+/// The screen for inactive constraints (`socp` module docs): with every constraint loosened
+/// until none binds, the subproblem is solved in closed form at λ = 0 without Clarabel, and
+/// that answer is Clarabel's (polished) one; where a constraint binds, the screen lets
+/// Clarabel solve.
+#[test]
+fn screened_subproblems_match_clarabel() {
+    let no_screen = ClarabelOptions {
+        screen: false,
+        ..ClarabelOptions::default()
+    };
+    let mut screened_cases = 0;
+    for (name, sub) in cases() {
+        // as built: some constraint binds (λ > 0 or y > 0), so the screen passes it on
+        let mut ws = ClarabelWorkspace::default();
+        let sol = solve_clarabel(&sub, &ClarabelOptions::default(), &mut ws).unwrap();
+        assert_eq!(
+            ws.screened, 0,
+            "{name}: screened although a constraint binds"
+        );
+        assert!(sol.iterations > 0);
+        // loosened: b_i raised past every constraint's value over the box
+        let mut loose = sub.clone();
+        for b in loose.b.iter_mut() {
+            *b += 1e3;
+        }
+        let mut ws = ClarabelWorkspace::default();
+        let fast = solve_clarabel(&loose, &ClarabelOptions::default(), &mut ws).unwrap();
+        let slow = solve_clarabel(&loose, &no_screen, &mut ClarabelWorkspace::default()).unwrap();
+        assert_eq!(ws.screened, 1, "{name}");
+        assert_eq!(fast.iterations, 0);
+        assert!(fast.status.starts_with("screened"), "{}", fast.status);
+        assert!(slow.iterations > 0 && slow.status.ends_with("+polished"));
+        let r = loose.kkt_residual(&fast.x, &fast.mult);
+        let dx = fast
+            .x
+            .iter()
+            .zip(&slow.x)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        eprintln!(
+            "{name}: screened KKT ‖r‖₂ = {:.2e}; Clarabel took {} interior-point \
+             iterations, max |Δx| = {dx:.2e}, λ = {:?}",
+            r.norm2, slow.iterations, slow.mult.lambda
+        );
+        assert!(r.norm2 < 1e-12, "{name}: KKT residual {}", r.norm2);
+        assert!(dx < 1e-10, "{name}: max |Δx| = {dx}");
+        assert!(slow.mult.lambda.iter().all(|l| *l == 0.0));
+        assert!(fast.mult.lambda.iter().all(|l| *l == 0.0));
+        assert_eq!((fast.mult.z, slow.mult.z), (0.0, 0.0));
+        screened_cases += 1;
+    }
+    assert!(screened_cases >= 7);
+}

@@ -73,6 +73,11 @@ pub struct ClarabelOptions {
     /// `polish` module docs); kept only if it lowers the subproblem KKT
     /// residual.
     pub polish: bool,
+    /// Before building the cone program, test whether any constraint binds at the
+    /// minimiser of the objective's approximation over the box; if none does, that
+    /// minimiser is the subproblem's exact solution and Clarabel is not called (the
+    /// `socp` module docs).
+    pub screen: bool,
 }
 
 impl Default for ClarabelOptions {
@@ -91,6 +96,7 @@ impl Default for ClarabelOptions {
             max_threads: 0,
             verbose: false,
             polish: true,
+            screen: true,
         }
     }
 }

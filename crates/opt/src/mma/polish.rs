@@ -435,7 +435,7 @@ fn norm(f: &[f64]) -> f64 {
 /// set tried gives a point that satisfies the sign conditions, or if the
 /// polished point does not lower the subproblem KKT residual.
 pub(crate) fn polish(sub: &MmaSubproblem, sol: &SubproblemSolution) -> Option<SubproblemSolution> {
-    let (n, m) = (sub.n, sub.m);
+    let m = sub.m;
     let mult0 = &sol.mult;
     let mut set = ActiveSet::from_solution(sub, mult0);
     let mut start = set.start(sub, mult0);
@@ -452,7 +452,29 @@ pub(crate) fn polish(sub: &MmaSubproblem, sol: &SubproblemSolution) -> Option<Su
         return None;
     };
 
-    let y: Vec<f64> = (0..m).map(|i| set.y(sub, &pt, i)).collect();
+    let polished = solution_at(sub, &set, &pt, ev, sol.iterations, sol.status.clone());
+    let polished = SubproblemSolution {
+        solve_time: sol.solve_time,
+        ..polished
+    };
+    let before = sub.kkt_residual(&sol.x, &sol.mult).norm2;
+    let after = sub.kkt_residual(&polished.x, &polished.mult).norm2;
+    (after <= before).then_some(polished)
+}
+
+/// The subproblem's primal point and multipliers at the dual point `pt` on the active set
+/// `set`, from `ev = evaluate(sub, pt.lam)`: `y`, the slacks `s`, `μ`, `ζ`, and the box
+/// multipliers ξ, η from dψ/dx at the bounds.
+fn solution_at(
+    sub: &MmaSubproblem,
+    set: &ActiveSet,
+    pt: &DualPoint,
+    ev: Eval,
+    iterations: u32,
+    status: String,
+) -> SubproblemSolution {
+    let (n, m) = (sub.n, sub.m);
+    let y: Vec<f64> = (0..m).map(|i| set.y(sub, pt, i)).collect();
     let s: Vec<f64> = (0..m)
         .map(|i| match set.kinds[i] {
             Kind::Inactive => sub.b[i] + sub.a[i] * pt.z + y[i] - ev.fhat[i],
@@ -487,14 +509,42 @@ pub(crate) fn polish(sub: &MmaSubproblem, sol: &SubproblemSolution) -> Option<Su
         zet: zet.max(0.0),
         s: pos(&s),
     };
-    let polished = SubproblemSolution {
+    SubproblemSolution {
         x: ev.x,
         mult,
-        iterations: sol.iterations,
-        status: sol.status.clone(),
-        solve_time: sol.solve_time,
+        iterations,
+        status,
+        solve_time: 0.0,
+    }
+}
+
+/// The screen before the cone program (`socp` module docs): if no constraint binds at the
+/// minimiser of the objective's separable approximation over the box, x(0) (the polish's
+/// closed form at λ = 0), then x(0) with λ = 0, y = 0, z = 0 satisfies the subproblem's
+/// KKT conditions, so it is the subproblem's solution (the problem is convex). Returns it,
+/// or None if some constraint would be violated at x(0) (or x(0) is not finite).
+pub(crate) fn inactive_screen(sub: &MmaSubproblem) -> Option<SubproblemSolution> {
+    let m = sub.m;
+    let pt = DualPoint {
+        lam: vec![0.0; m],
+        yel: vec![0.0; m],
+        z: 0.0,
     };
-    let before = sub.kkt_residual(&sol.x, &sol.mult).norm2;
-    let after = sub.kkt_residual(&polished.x, &polished.mult).norm2;
-    (after <= before).then_some(polished)
+    let ev = evaluate(sub, &pt.lam);
+    let holds = |i: usize| ev.fhat[i].is_finite() && ev.fhat[i] <= sub.b[i];
+    if ev.x.iter().any(|x| !x.is_finite()) || !(0..m).all(holds) {
+        return None;
+    }
+    let set = ActiveSet {
+        kinds: vec![Kind::Inactive; m],
+        z_active: false,
+    };
+    Some(solution_at(
+        sub,
+        &set,
+        &pt,
+        ev,
+        0,
+        "screened: no constraint active".into(),
+    ))
 }

@@ -119,6 +119,23 @@
 //! session 6, because the update has to fall below a Newton iteration of the
 //! 4× mesh for issue 4's two targets to hold together (docs/performance.md).
 //!
+//! # Screen for inactive constraints
+//!
+//! Before anything is built, `polish::inactive_screen` evaluates the polish's closed form
+//! at λ = 0: x(0), the minimiser of the objective's separable approximation over the box.
+//! If every constraint holds there with y = 0 and z = 0, then (x(0), λ = 0, y = 0, z = 0,
+//! μ = c, ζ = a0, and the box multipliers from ∂ψ/∂x) satisfies the subproblem's KKT
+//! conditions, so it is the solution of this convex problem. Clarabel is then not called
+//! (`ClarabelWorkspace::screened` counts these; `ClarabelOptions::screen` turns the test
+//! off). The test costs one pass over the variables. Clarabel is slow on exactly these
+//! subproblems: its starting point gives every constraint a multiplier of order one, which
+//! must go to zero. On the 4× pinch mesh, with stage-1 tolerance 3e-1, such updates took 6–7
+//! interior-point iterations against 3–4 for those with an active constraint. The screen
+//! took 14 of 166 updates there (3.87 → 3.34 interior-point iterations per update), and 23
+//! of 168 on `designs/pinch.json` (4.10 → 3.32). `tests/mma_subproblem.rs` checks that its
+//! answers equal Clarabel's polished ones and that it passes on every subproblem whose
+//! constraints bind.
+//!
 //! # Solver reuse
 //!
 //! The sparsity pattern depends only on `(n, m)`. With presolve off and
@@ -159,6 +176,9 @@ pub struct ClarabelWorkspace {
     pub interior_point_iterations: usize,
     /// Solves whose stage-1 answer could not be polished (and ran stage 2).
     pub fallbacks: usize,
+    /// Subproblems solved by the screen for inactive constraints, without Clarabel
+    /// (`ClarabelOptions::screen`).
+    pub screened: usize,
 }
 
 struct Cached {
@@ -466,6 +486,13 @@ pub fn solve_clarabel(
     ws: &mut ClarabelWorkspace,
 ) -> Result<SubproblemSolution, OptError> {
     let start = Instant::now();
+    if opts.screen {
+        if let Some(mut sol) = super::polish::inactive_screen(sub) {
+            ws.screened += 1;
+            sol.solve_time = start.elapsed().as_secs_f64();
+            return Ok(sol);
+        }
+    }
     let lay = Layout { n: sub.n, m: sub.m };
     let vals = Values::fill(sub, &lay);
 
