@@ -29,6 +29,14 @@ fn tip(r: &serde_json::Value) -> Vec<f64> {
         .collect()
 }
 
+fn distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f64>()
+        .sqrt()
+}
+
 #[test]
 fn secant_steps_from_the_design_file_change_the_work_not_the_answer() {
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
@@ -44,12 +52,7 @@ fn secant_steps_from_the_design_file_change_the_work_not_the_answer() {
         assert_eq!(r["status"], "converged");
     }
     let (a, b) = (tip(&with), tip(&without));
-    let d = a
-        .iter()
-        .zip(&b)
-        .map(|(x, y)| (x - y).powi(2))
-        .sum::<f64>()
-        .sqrt();
+    let d = distance(&a, &b);
     // both meet the default tolerance of 1e-8 (the strip is 60 long)
     assert!(d < 1e-5, "tips {a:?} and {b:?}");
     let steps = |r: &serde_json::Value| r["newton"]["secant_steps"].as_u64().unwrap();
@@ -82,12 +85,7 @@ fn the_coarse_start_from_the_design_file_changes_the_work_not_the_answer() {
         assert_eq!(r["status"], "converged");
     }
     let (a, b) = (tip(&with), tip(&without));
-    let d = a
-        .iter()
-        .zip(&b)
-        .map(|(x, y)| (x - y).powi(2))
-        .sum::<f64>()
-        .sqrt();
+    let d = distance(&a, &b);
     // both meet the default tolerance of 1e-8 (the strip is 60 long)
     assert!(d < 1e-5, "tips {a:?} and {b:?}");
     let newton = |r: &serde_json::Value, k: &str| r["newton"][k].as_u64().unwrap();

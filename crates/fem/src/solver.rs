@@ -277,32 +277,10 @@ impl Newton {
         let secant_before = self.total_secant_steps;
         let reuse = std::mem::take(&mut self.reuse_factorisation) && self.linear.is_factorized();
         if let Some(s0) = start {
-            let mut state = s0.clone();
-            self.reuse_first = reuse;
-            self.stall_exit = reuse;
-            let (ok, residuals) =
-                self.newton_at(model, illumination, &mut state, 1.0, f_ref, None, false)?;
-            log(&StepLog {
-                load_factor: 1.0,
-                increment: 1.0,
-                converged: ok,
-                residuals: residuals.clone(),
-                reference: f_ref,
-            });
-            if ok {
-                let energy = self.assembler.element_energies().iter().sum();
-                return Ok(Equilibrium {
-                    state,
-                    load_factor: 1.0,
-                    status: SolveStatus::Converged,
-                    load_steps: 1,
-                    iterations: residuals.len(),
-                    secant_steps: self.total_secant_steps - secant_before,
-                    coarse_iterations: 0,
-                    final_residual: *residuals.last().unwrap_or(&0.0),
-                    energy,
-                    time_assembly: self.time_assembly,
-                });
+            if let Some(eq) =
+                self.full_load_from(model, illumination, s0.clone(), f_ref, (reuse, reuse), log)?
+            {
+                return Ok(eq);
             }
         }
         self.predictor_memory = None;
@@ -343,10 +321,35 @@ impl Newton {
             Ok(eq) if eq.status == SolveStatus::Converged => eq,
             _ => return Ok(Err(spent)),
         };
-        let mut state = coarse.prolongate(model, &eq.state);
+        let state = coarse.prolongate(model, &eq.state);
+        Ok(
+            match self.full_load_from(model, illumination, state, f_ref, (false, true), log)? {
+                Some(eq) => Ok(Equilibrium {
+                    coarse_iterations: spent,
+                    ..eq
+                }),
+                None => Err(spent),
+            },
+        )
+    }
+
+    /// Newton at full load from `state` (a warm or coarse start, in one increment), logged as
+    /// one step; the equilibrium if it converged. `(reuse, stall_exit)`: the first
+    /// iteration uses the factorisation held (a warm start from the previous design's
+    /// equilibrium, with its second-order predictor); the start is abandoned by the stall
+    /// rule (load stepping is the fallback: coarse starts, and warm starts that reuse).
+    fn full_load_from(
+        &mut self,
+        model: &ShellModel,
+        illumination: &[f64],
+        mut state: ShellState,
+        f_ref: f64,
+        (reuse, stall_exit): (bool, bool),
+        log: &mut dyn FnMut(&StepLog),
+    ) -> Result<Option<Equilibrium>, FemError> {
         let secant_before = self.total_secant_steps;
-        self.reuse_first = false;
-        self.stall_exit = true;
+        self.reuse_first = reuse;
+        self.stall_exit = stall_exit;
         let (ok, residuals) =
             self.newton_at(model, illumination, &mut state, 1.0, f_ref, None, false)?;
         log(&StepLog {
@@ -356,17 +359,14 @@ impl Newton {
             residuals: residuals.clone(),
             reference: f_ref,
         });
-        if !ok {
-            return Ok(Err(spent));
-        }
-        Ok(Ok(Equilibrium {
+        Ok(ok.then(|| Equilibrium {
             state,
             load_factor: 1.0,
             status: SolveStatus::Converged,
             load_steps: 1,
             iterations: residuals.len(),
             secant_steps: self.total_secant_steps - secant_before,
-            coarse_iterations: spent,
+            coarse_iterations: 0,
             final_residual: *residuals.last().unwrap_or(&0.0),
             energy: self.assembler.element_energies().iter().sum(),
             time_assembly: self.time_assembly,

@@ -10,30 +10,11 @@ use lce_fem::coarse::CoarseStart;
 use lce_fem::mesh::{CellKind, Mesh};
 use lce_fem::model::{ShellModel, ShellState, Support, SupportKind};
 use lce_fem::rotation::exp_so3;
-use lce_fem::section::{Actuation, Material, PenetrationProfile};
 use lce_fem::solver::{Newton, NewtonSettings, SolveStatus};
 use nalgebra::{Matrix3, Vector3};
 
 fn model(mesh: Mesh, strain: f64, supports: &[Support]) -> ShellModel {
-    ShellModel::new(
-        mesh,
-        1.0,
-        Material {
-            young: 1.0,
-            poisson: 0.3,
-        },
-        Actuation {
-            strain_parallel: strain,
-            strain_perpendicular: 0.0,
-            profile: PenetrationProfile::Exponential {
-                penetration_depth: 0.1,
-            },
-        },
-        0.0,
-        supports,
-        &[],
-    )
-    .unwrap()
+    common::shell(mesh, (strain, 0.0), 0.0, supports)
 }
 
 /// Unsupported 16 × 8 and 8 × 4 strips of 8 × 2 (the maps only).

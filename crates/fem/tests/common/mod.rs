@@ -21,6 +21,22 @@ pub fn clamped_strip(
         nodes: mesh.edges["x_min"].clone(),
         kind: SupportKind::Clamped,
     };
+    shell(
+        mesh,
+        (strain_parallel, strain_perpendicular),
+        director_deg,
+        &[clamp],
+    )
+}
+
+/// The shell of `clamped_strip` on any mesh and supports: thickness 1, E = 1, ν = 0.3,
+/// exponential light profile with penetration depth 0.1.
+pub fn shell(
+    mesh: Mesh,
+    (strain_parallel, strain_perpendicular): (f64, f64),
+    director_deg: f64,
+    supports: &[Support],
+) -> ShellModel {
     ShellModel::new(
         mesh,
         1.0,
@@ -36,7 +52,7 @@ pub fn clamped_strip(
             },
         },
         director_deg,
-        &[clamp],
+        supports,
         &[],
     )
     .unwrap()
