@@ -8,9 +8,10 @@
 //! - *restriction* of the illumination: coarse cell c gets the area-weighted mean of the fine
 //!   cells whose centroids lie in it, I_c = Σ_{f∈c} A_f I_f / Σ_{f∈c} A_f (the actuation is
 //!   linear in the illumination level, so this is the coarse mesh's share of the same light);
-//! - *prolongation* of the state: each fine node X lies in a coarse triangle (barycentric
-//!   weights w_k at its nodes k, clamped to the triangle for nodes just outside a curved
-//!   boundary). Its rotation is the weighted mean on SO(3) about the node a of largest weight,
+//! - *prolongation* of the state: each fine node X lies in a coarse triangle (one that
+//!   also holds the centroid of a fine triangle at X, so that coincident nodes on the two
+//!   sides of a slit stay on their side), with barycentric weights w_k at its nodes k,
+//!   clamped to the triangle for nodes just outside a curved boundary. Its rotation is the weighted mean on SO(3) about the node a of largest weight,
 //!   R = exp(Σ_k w_k log(R_k R_aᵀ)) R_a, and its position
 //!   x = X + Σ_k w_k u_k + ½ Σ_k w_k (R_k − I)(X − X_k):
 //!   linear interpolation of the displacements u_k plus half of each coarse node's rigid
@@ -143,12 +144,39 @@ impl CoarseStart {
             ));
         }
         let locator = Locator::new(&coarse.mesh);
-        let weights = fine
-            .mesh
-            .nodes
+        // a node is located directly, unless the coarse triangle found holds none of the
+        // centroids of the fine triangles at the node: then the node lies on a slit
+        // (coincident nodes of a closed annulus) and the triangle found is on the other
+        // side, so the node is located through the centroid of one of its own triangles
+        let mut adjacent: Vec<Vec<usize>> = vec![Vec::new(); fine.mesh.n_nodes()];
+        for (t, tri) in fine.mesh.triangles.iter().enumerate() {
+            for &n in tri {
+                adjacent[n].push(t);
+            }
+        }
+        let fx = &fine.mesh.nodes;
+        let cx = &coarse.mesh.nodes;
+        let centroid = |t: usize| {
+            let [a, b, c] = fine.mesh.triangles[t];
+            [0, 1].map(|k| (fx[a][k] + fx[b][k] + fx[c][k]) / 3.0)
+        };
+        let in_triangle = |p: [f64; 2], t: usize| {
+            let [a, b, c] = coarse.mesh.triangles[t];
+            barycentric(p, &cx[a], &cx[b], &cx[c])
+                .iter()
+                .all(|v| *v >= -1e-9)
+        };
+        let weights = fx
             .iter()
-            .map(|p| {
-                let (t, l) = locator.locate([p[0], p[1]]);
+            .zip(&adjacent)
+            .map(|(p, adj)| {
+                let p = [p[0], p[1]];
+                let (mut t, mut l) = locator.locate(p);
+                if !adj.is_empty() && !adj.iter().any(|&f| in_triangle(centroid(f), t)) {
+                    t = locator.locate(centroid(adj[0])).0;
+                    let [a, b, c] = coarse.mesh.triangles[t];
+                    l = barycentric(p, &cx[a], &cx[b], &cx[c]);
+                }
                 // clamp to the triangle (nodes just outside a curved boundary) and renormalise
                 let l = l.map(|v| v.max(0.0));
                 let s: f64 = l.iter().sum();

@@ -222,3 +222,43 @@ fn a_coarse_start_on_a_curved_mesh_reaches_the_load_stepped_equilibrium() {
     let d = max_distance(&eq.state, &plain.state);
     assert!(d < 1e-6, "{d:e}");
 }
+
+#[test]
+fn prolongation_keeps_the_two_sides_of_a_closed_annulus_apart() {
+    // a full ring: the edges theta_min and theta_max have coincident but distinct nodes
+    // (made exactly coincident here; the generator leaves them 1e-15 apart, which alone
+    // would put each on its side). A coarse state that lifts the theta_max side by 1 and
+    // leaves the theta_min side must carry over to the fine nodes of each side.
+    let ring = |nr, nt| {
+        let mut mesh = Mesh::annulus(6.0, 10.0, 360.0, nr, nt, CellKind::Tri);
+        let (lo, hi) = (
+            mesh.edges["theta_min"].clone(),
+            mesh.edges["theta_max"].clone(),
+        );
+        for (a, b) in lo.iter().zip(&hi) {
+            mesh.nodes[*b] = mesh.nodes[*a];
+        }
+        model(mesh, -0.1, &[])
+    };
+    let (fine, coarse) = (ring(4, 32), ring(2, 16));
+    let cs = start(&fine, coarse.clone());
+    let mut state = ShellState::reference(&coarse.mesh);
+    for &n in &coarse.mesh.edges["theta_max"] {
+        state.positions[n][2] = 1.0;
+    }
+    let s = cs.prolongate(&fine, &state);
+    for &n in &fine.mesh.edges["theta_max"] {
+        assert!(
+            (s.positions[n][2] - 1.0).abs() < 1e-12,
+            "node {n}: {}",
+            s.positions[n]
+        );
+    }
+    for &n in &fine.mesh.edges["theta_min"] {
+        assert!(
+            s.positions[n][2].abs() < 1e-12,
+            "node {n}: {}",
+            s.positions[n]
+        );
+    }
+}
