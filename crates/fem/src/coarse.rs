@@ -11,7 +11,8 @@
 //! - *prolongation* of the state: each fine node X lies in a coarse triangle (one that
 //!   also holds the centroid of a fine triangle at X, so that coincident nodes on the two
 //!   sides of a slit stay on their side), with barycentric weights w_k at its nodes k,
-//!   clamped to the triangle for nodes just outside a curved boundary. Its rotation is the weighted mean on SO(3) about the node a of largest weight,
+//!   clamped to the triangle for nodes just outside a curved boundary. Its rotation is the
+//!   weighted mean on SO(3) about the node a of largest weight,
 //!   R = exp(Σ_k w_k log(R_k R_aᵀ)) R_a, and its position
 //!   x = X + Σ_k w_k u_k + ½ Σ_k w_k (R_k − I)(X − X_k):
 //!   linear interpolation of the displacements u_k plus half of each coarse node's rigid
