@@ -159,9 +159,9 @@ fn main() -> anyhow::Result<()> {
                 ref_solve.push(ts - tf);
                 three.push(ts);
             }
-            pairs.push((log.seconds, median(three.clone())));
+            let newton_it = median(three.clone());
+            pairs.push((log.seconds, newton_it));
             if trace {
-                let newton_it = median(three.clone());
                 eprintln!(
                     "iteration {:>3}: beta {:>4}, change {:.4}, {:>2} Newton iterations, {:>2} \
                      factorisations, {:>2} interior-point iterations; in Newton iterations: \

@@ -261,10 +261,12 @@ fn simulate(path: &Path, pattern: Option<&Path>, out: Option<PathBuf>) -> Result
         source: e,
     })?;
     let d = design::parse_design(&text, path)?;
-    let built = build::build(&d).map_err(|e| Failure {
+    // a model the design file cannot be built into (or coarsened): exit 2, naming the file
+    let invalid = |e: lce_fem::FemError| Failure {
         code: 2,
         error: anyhow::anyhow!("{}: {e}", path.display()),
-    })?;
+    };
+    let built = build::build(&d).map_err(invalid)?;
     let model = &built.model;
     let level = build::illumination(&d, &model.mesh, pattern)?;
     let dir = out_dir(&d, out)?;
@@ -281,10 +283,7 @@ fn simulate(path: &Path, pattern: Option<&Path>, out: Option<PathBuf>) -> Result
         model.n_cells(),
         model.n_equations
     );
-    let mut newton = build::newton(&d, model).map_err(|e| Failure {
-        code: 2,
-        error: anyhow::anyhow!("{}: {e}", path.display()),
-    })?;
+    let mut newton = build::newton(&d, model).map_err(invalid)?;
     let t_fem = Instant::now();
     let eq = newton
         .solve(model, &level, None, &mut |s| {

@@ -44,10 +44,12 @@ pub(crate) fn failed(e: impl std::fmt::Display) -> CommandError {
 
 /// The optimisation problem of a design (objective, filter, projection at `beta`).
 pub fn problem(path: &Path, d: &Design, beta: f64) -> Result<IlluminationProblem, CommandError> {
-    let built = build::build(d).map_err(|e| CommandError {
+    // a model the design file cannot be built into (or coarsened): exit 2, naming the file
+    let invalid = |e: lce_fem::FemError| CommandError {
         code: 2,
         error: anyhow!("{}: {e}", path.display()),
-    })?;
+    };
+    let built = build::build(d).map_err(invalid)?;
     let model = built.model;
     let length = d.geometry.length_scale();
     let probe_node = |name: &str| {
@@ -126,10 +128,7 @@ pub fn problem(path: &Path, d: &Design, beta: f64) -> Result<IlluminationProblem
     );
     pb.non_discreteness_max = d.constraints.as_ref().and_then(|c| c.non_discreteness_max);
     pb.newton.coarse = build::coarse_start(d, &pb.model)
-        .map_err(|e| CommandError {
-            code: 2,
-            error: anyhow!("{}: {e}", path.display()),
-        })?
+        .map_err(invalid)?
         .map(Box::new);
     Ok(pb)
 }

@@ -645,10 +645,10 @@ impl Newton {
         let ev = self.assembler.evaluate(model, x, scales, lambda, false);
         self.count_assembly(t);
         let r0 = norm(&ev.residual);
-        let window = s.secant_window * base_reference.max(ev.element_force_norm);
+        let reference = base_reference.max(ev.element_force_norm);
         if !r0.is_finite()
-            || r0 > window
-            || self.residual_converged(r0, base_reference.max(ev.element_force_norm))
+            || r0 > s.secant_window * reference
+            || self.residual_converged(r0, reference)
         {
             return None;
         }
