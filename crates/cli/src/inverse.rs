@@ -224,7 +224,7 @@ pub fn fit(path: &Path, out: Option<PathBuf>) -> Result<u8, CommandError> {
         code: 1,
         error: e.into(),
     })?;
-    crate::render::curve_png(
+    lce_pictures::curve_png(
         &dir.join("curve.png"),
         &x,
         &y,
@@ -799,7 +799,7 @@ pub fn lookup(
             p.notes.join("; ")
         ));
         let mut row = json!({"ratio": r, "wanted": wanted, "reached": [x[0], x[1], x[2]], "error": err, "error_percent_of_length": 100.0 * err / length, "folder": sub.display().to_string(), "notes": p.notes});
-        let mut point = crate::render::LookupPoint {
+        let mut point = lce_pictures::LookupPoint {
             ratio: r,
             wanted: [wanted[0], wanted[2]],
             reached: [x[0], x[2]],
@@ -853,7 +853,7 @@ pub fn lookup(
         .as_bytes(),
     )
     .map_err(io)?;
-    crate::render::lookup_png(&dir.join("lookup.png"), &picture, (1500, 700)).map_err(|e| {
+    lce_pictures::lookup_png(&dir.join("lookup.png"), &picture, (1500, 700)).map_err(|e| {
         CommandError {
             code: 1,
             error: e.into(),

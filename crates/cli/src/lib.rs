@@ -1,5 +1,5 @@
-//! lce-design's library half: design files, the design-to-model build, pictures and VTK
-//! output. The binary (`main.rs`) wires them into commands.
+//! lce-design's library half: design files, the design-to-model build and VTK output (the
+//! pictures are the `lce_pictures` crate). The binary (`main.rs`) wires them into commands.
 
 pub mod atomic;
 pub mod build;
@@ -10,6 +10,5 @@ pub mod inverse;
 pub mod optimise;
 pub mod output;
 pub mod problem;
-pub mod render;
 pub mod render_command;
 pub mod vtu;

@@ -14,7 +14,7 @@ use serde_json::json;
 use crate::checkpoint::{Checkpoint, FinishedTarget, PathProgress};
 use crate::design::{self, OptimizerMethod};
 use crate::problem::{failed, problem, CommandError};
-use crate::{atomic, output, render};
+use crate::{atomic, output};
 
 /// Continuation schedule for a design: β = 1, 2, 4, … up to `beta_max`, at least 10 and at
 /// most max_iterations/(levels + 2) iterations per level, stepping early once the design
@@ -317,18 +317,18 @@ pub fn write_pattern(mesh: &lce_fem::mesh::Mesh, level: &[f64], dir: &Path) -> a
     let c = mesh.cell_centroids();
     let c2: Vec<[f64; 2]> = c.iter().map(|p| [p[0], p[1]]).collect();
     design::write_pattern_csv(&dir.join("pattern.csv"), &c2, level)?;
-    let (polygons, bounds) = render::plan_polygons(mesh);
+    let (polygons, bounds) = lce_pictures::plan_polygons(mesh);
     let w = 1600u32;
     let aspect = (bounds[3] - bounds[1]) / (bounds[2] - bounds[0]).max(1e-12);
     let h = ((w as f64 * aspect) as u32).clamp(200, 1600);
-    render::pattern_png(
+    lce_pictures::pattern_png(
         &dir.join("pattern.png"),
         &polygons,
         level,
         bounds,
         0.0,
         "",
-        render::PatternScale::Size(w, h + 120),
+        lce_pictures::PatternScale::Size(w, h + 120),
     )?;
     Ok(())
 }
@@ -361,7 +361,7 @@ pub fn write_history(history: &[IterationLog], dir: &Path) -> anyhow::Result<()>
         col(|l| l.constraint),
         col(|l| l.change),
     );
-    render::history_png(
+    lce_pictures::history_png(
         &dir.join("history.png"),
         &[
             ("iteration", &it),
@@ -708,17 +708,18 @@ fn write_path_outputs(
         .iter()
         .map(|f| [f.positions[r.node][0], f.positions[r.node][2]])
         .collect();
-    let frames: Vec<render::ShapeFrame> = finished
+    let frames: Vec<lce_pictures::ShapeFrame> = finished
         .iter()
         .enumerate()
-        .map(|(k, f)| render::ShapeFrame {
+        .map(|(k, f)| lce_pictures::ShapeFrame {
             title: format!("{}: target {} of {}", r.d.name, k + 1, n_targets),
             deformed: f.positions.clone(),
             level: f.illumination.clone(),
         })
         .collect();
-    render::path_png(&r.dir.join("path.png"), &wanted, &reached, (1000, 800)).map_err(failed)?;
-    render::deformed_gif(
+    lce_pictures::path_png(&r.dir.join("path.png"), &wanted, &reached, (1000, 800))
+        .map_err(failed)?;
+    lce_pictures::deformed_gif(
         &r.dir.join("path.gif"),
         &frames,
         &mesh.nodes,

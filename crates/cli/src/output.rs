@@ -9,7 +9,7 @@ use lce_fem::rotation::log_so3;
 use lce_fem::solver::{Equilibrium, SolveStatus};
 use serde_json::{json, Value};
 
-use crate::{atomic, build, design, render, vtu};
+use crate::{atomic, build, design, vtu};
 
 /// design.json: a copy of the design file (its text as read), so that the output folder is
 /// self-contained (`render DIR` takes the mesh from it).
@@ -113,7 +113,7 @@ pub fn write_outputs(
         cell_energy[mesh.triangle_cell[t]] += e;
     }
     let tri_level: Vec<f64> = mesh.triangle_cell.iter().map(|&c| level[c]).collect();
-    render::deformed_png(
+    lce_pictures::deformed_png(
         &dir.join("deformed.png"),
         &format!("{}: deformed shape ({status})", d.name),
         &deformed,

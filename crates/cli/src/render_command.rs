@@ -1,11 +1,11 @@
 //! `lce-design render DIR_OR_PATTERN [--design DESIGN.json] [--out FILE] [--dpi N] [--mask]
-//! [--unit U]` (SPEC §5): the pattern picture again, from a run folder (its `pattern.csv` and
-//! `design.json`) or from a bare pattern file and its design, either at report quality or as
-//! a printable mask at the shell's true size.
+//! [--unit U]` (docs/design-files.md, "Output (`render`)"): the pattern picture again, from a
+//! run folder (its `pattern.csv` and `design.json`) or from a bare pattern file and its
+//! design, either at report quality or as a printable mask at the shell's true size.
 //!
 //! - Report (default): the `pattern.png` picture (lit white, dark black, element-exact, grey
-//!   outline, scale bar) sized for print: [`render::REPORT_WIDTH_MM`] = 160 mm wide at the
-//!   given dpi, i.e. round(dpi × 160 / 25.4) pixels (1890 at 300 dpi).
+//!   outline, scale bar) sized for print: [`lce_pictures::REPORT_WIDTH_MM`] = 160 mm wide at
+//!   the given dpi, i.e. round(dpi × 160 / 25.4) pixels (1890 at 300 dpi).
 //! - Mask (`--mask`): only the pattern, dpi × (inches per design unit) pixels per design
 //!   length unit (dpi / 25.4 per mm), the image exactly the shell's bounding box, no margin;
 //!   printed at that dpi it has the shell's size.
@@ -17,9 +17,9 @@ use std::path::{Path, PathBuf};
 use anyhow::anyhow;
 use serde_json::json;
 
+use crate::build;
 use crate::design::{self, Design, DesignError};
 use crate::problem::CommandError;
-use crate::{build, render};
 
 /// Allowed `--dpi` values (dots per inch).
 pub const DPI_RANGE: [f64; 2] = [50.0, 2400.0];
@@ -260,10 +260,10 @@ fn check_centroids(
     Ok(())
 }
 
-fn render_failed(e: render::RenderError) -> CommandError {
+fn render_failed(e: lce_pictures::RenderError) -> CommandError {
     let code = match e {
-        render::RenderError::Input { .. } => 2,
-        render::RenderError::Draw { .. } => 1,
+        lce_pictures::RenderError::Input { .. } => 2,
+        lce_pictures::RenderError::Draw { .. } => 1,
     };
     CommandError {
         code,
@@ -273,7 +273,7 @@ fn render_failed(e: render::RenderError) -> CommandError {
 
 /// The highest dpi at which an image of `pixels` pixels at `dpi` stays within the limit.
 fn max_dpi(dpi: f64, pixels: f64) -> f64 {
-    (dpi * (render::MAX_PATTERN_PIXELS / pixels).sqrt()).floor()
+    (dpi * (lce_pictures::MAX_PATTERN_PIXELS / pixels).sqrt()).floor()
 }
 
 pub fn run(args: RenderArgs) -> Result<u8, CommandError> {
@@ -322,24 +322,24 @@ pub fn run(args: RenderArgs) -> Result<u8, CommandError> {
         })?;
     }
 
-    let (polygons, bounds) = render::plan_polygons(&mesh);
+    let (polygons, bounds) = lce_pictures::plan_polygons(&mesh);
     let (lx, ly) = (bounds[2] - bounds[0], bounds[3] - bounds[1]);
     let unit = args.unit.symbol();
 
     if args.mask {
         let ppu = dpi * args.unit.inches();
         let pixels = (lx * ppu).round().max(1.0) * (ly * ppu).round().max(1.0);
-        if pixels > render::MAX_PATTERN_PIXELS {
+        if pixels > lce_pictures::MAX_PATTERN_PIXELS {
             return Err(bad(format!(
                 "--dpi: at {dpi} dpi the mask of this {} x {} {unit} shell would have {pixels:.3e} pixels, more than {:.0e}: use at most --dpi {}",
                 fmt_len(lx),
                 fmt_len(ly),
-                render::MAX_PATTERN_PIXELS,
+                lce_pictures::MAX_PATTERN_PIXELS,
                 max_dpi(dpi, pixels)
             )));
         }
-        let (w, h) =
-            render::mask_png(&out, &polygons, &level, bounds, ppu, dpi).map_err(render_failed)?;
+        let (w, h) = lce_pictures::mask_png(&out, &polygons, &level, bounds, ppu, dpi)
+            .map_err(render_failed)?;
         let grey = level
             .iter()
             .filter(|&&l| (l * 255.0).round() > 0.0 && (l * 255.0).round() < 255.0)
@@ -361,23 +361,23 @@ pub fn run(args: RenderArgs) -> Result<u8, CommandError> {
             fmt_len(ly)
         );
     } else {
-        let (w, h) = render::report_size(bounds, dpi);
+        let (w, h) = lce_pictures::report_size(bounds, dpi);
         let pixels = w as f64 * h as f64;
-        if pixels > render::MAX_PATTERN_PIXELS {
+        if pixels > lce_pictures::MAX_PATTERN_PIXELS {
             return Err(bad(format!(
                 "--dpi: at {dpi} dpi the report image would be {w} x {h} pixels, more than {:.0e}: use at most --dpi {}",
-                render::MAX_PATTERN_PIXELS,
+                lce_pictures::MAX_PATTERN_PIXELS,
                 max_dpi(dpi, pixels)
             )));
         }
-        render::pattern_png_dpi(
+        lce_pictures::pattern_png_dpi(
             &out,
             &polygons,
             &level,
             bounds,
             0.0,
             unit,
-            render::PatternScale::Size(w, h),
+            lce_pictures::PatternScale::Size(w, h),
             Some(dpi),
         )
         .map_err(render_failed)?;
@@ -412,6 +412,9 @@ mod tests {
         assert!((LengthUnit::Cm.inches() - 10.0 * LengthUnit::Mm.inches()).abs() < 1e-15);
         assert_eq!(fmt_len(30.0), "30");
         assert_eq!(fmt_len(2.54), "2.54");
-        assert_eq!(max_dpi(300.0, 4.0 * render::MAX_PATTERN_PIXELS), 150.0);
+        assert_eq!(
+            max_dpi(300.0, 4.0 * lce_pictures::MAX_PATTERN_PIXELS),
+            150.0
+        );
     }
 }

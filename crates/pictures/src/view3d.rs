@@ -46,7 +46,7 @@ fn input_err(path: &Path, msg: impl Into<String>) -> RenderError {
 
 /// Runs `draw` on a temporary PNG next to `path`, then renames it into place.
 fn write_png(path: &Path, draw: impl FnOnce(&Path) -> Result<(), Fail>) -> Result<(), RenderError> {
-    crate::atomic::write_atomic_with(path, draw).map_err(|Fail(msg)| RenderError::Draw {
+    crate::file::write_atomic_with(path, draw).map_err(|Fail(msg)| RenderError::Draw {
         path: path.display().to_string(),
         msg,
     })
@@ -1277,7 +1277,7 @@ pub fn deformed_gif(
         .iter()
         .flat_map(|f| f.deformed.iter().copied())
         .collect();
-    crate::atomic::write_atomic_with(path, |tmp| -> Result<(), Fail> {
+    crate::file::write_atomic_with(path, |tmp| -> Result<(), Fail> {
         let root = BitMapBackend::gif(tmp, size, delay_ms)
             .map_err(|e| Fail(e.to_string()))?
             .into_drawing_area();
