@@ -1,6 +1,51 @@
-//! The pictures of lce-design: every PNG and GIF the tool draws.
+//! The pictures of lce-design: every PNG and GIF the tool draws, with plotters' bitmap
+//! backend (and the png encoder for the pixel-exact patterns), each written atomically.
+//! Lengths are in the design's length units throughout (the units of the mesh coordinates);
+//! pixel sizes are given explicitly or follow from a resolution.
+//!
+//! - `deformed`: the deformed shell in 3D (PNG) and an animation of several shapes (GIF);
+//! - `pattern`: the illumination pattern, element-exact, for the screen, the report or as a
+//!   printable mask at the shell's true size;
+//! - `history`: the optimisation history, one panel per column;
+//! - `path`, `curve`, `lookup`: the plots of the path objective and of inverse design.
+//!
+//! Failures are a [`RenderError`]: bad data (`Input`) or a failed drawing or write (`Draw`);
+//! a failed picture leaves no file behind and an existing one untouched.
 
+mod chart;
+mod curve;
+mod deformed;
 mod file;
+mod history;
+mod lookup;
+mod path;
+mod pattern;
+mod raster;
+mod style;
 mod view3d;
 
-pub use view3d::*;
+#[cfg(test)]
+mod tests;
+
+pub use curve::curve_png;
+pub use deformed::{deformed_cells_png, deformed_gif, deformed_png, ShapeFrame};
+pub use file::pixels_per_metre;
+pub use history::history_png;
+pub use lookup::{lookup_png, LookupPoint};
+pub use path::path_png;
+pub use pattern::{
+    mask_png, pattern_png, pattern_png_dpi, plan_polygons, report_size, PatternScale,
+    MAX_PATTERN_PIXELS, REPORT_MAX_HEIGHT_MM, REPORT_WIDTH_MM,
+};
+pub use style::colour_map;
+
+/// Why a picture was not drawn.
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    /// The data cannot be drawn (lengths disagree, an index is out of range, ...).
+    #[error("{path}: {msg}")]
+    Input { path: String, msg: String },
+    /// Drawing or writing the image failed.
+    #[error("{path}: cannot draw the image: {msg}")]
+    Draw { path: String, msg: String },
+}
