@@ -1,18 +1,16 @@
 //! The shipped benchmark designs (designs/benchmarks/) reproduce their reference values
-//! through the binary (Sze, Liu & Lo 2004: ABAQUS S4R; the roll-up's exact circle).
+//! through the binary: the published ABAQUS S4R results of Sze, Liu & Lo (2004) for the
+//! cantilever under end shear and the slit annular plate, and the exact circle of the strip
+//! rolled up by an end moment.
 
-use std::process::Command;
+mod common;
+use common::{result, run_ok, s, shipped, Scratch};
 
 fn simulate(name: &str) -> serde_json::Value {
-    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
-    let design = format!("{root}/designs/benchmarks/{name}.json");
-    let out = std::env::temp_dir().join(format!("lce-bench-{}-{name}", std::process::id()));
-    let o = Command::new(env!("CARGO_BIN_EXE_lce-design"))
-        .args(["simulate", &design, "--out", out.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    serde_json::from_str(&std::fs::read_to_string(out.join("result.json")).unwrap()).unwrap()
+    let design = shipped(&format!("benchmarks/{name}.json"));
+    let out = Scratch::new(name);
+    run_ok(&["simulate", s(&design), "--out", s(&out)]);
+    result(&out)
 }
 
 fn disp(r: &serde_json::Value, probe: &str, k: usize) -> f64 {

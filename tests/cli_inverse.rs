@@ -1,20 +1,37 @@
-//! `lce-design inverse fit` and `lookup` on a small strip (issue 5): one optimisation per
-//! ratio, the fitted coefficients equal a direct least-squares computation on the stored
-//! points, R² is reported; bad sweep files and unreachable targets exit 2 before anything is
-//! optimised or solved; `--refine` writes its columns and folders.
+//! `lce-design inverse fit` and `lookup` on a small strip: one optimisation per ratio, the
+//! fitted coefficients equal a direct least-squares computation on the stored points (the
+//! normal equations, another route than the tool's QR), R² is reported; bad sweep files and
+//! unreachable targets exit 2 before anything is optimised or solved; `--refine` writes its
+//! columns and folders.
 
 mod common;
-use common::run;
+use common::{floats, json, result, run, s, Design, Scratch};
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-const BASE: &str = r#"{"name": "swsmall", "geometry": {"kind": "rectangle", "length": 30.0, "width": 4.0, "thickness": 1.0},
- "mesh": {"nx": 30, "ny": 2, "element": "tri"}, "material": {"young": 1.0, "poisson": 0.3},
- "actuation": {"strain_parallel": -0.1, "strain_perpendicular": 0.0, "director_deg": 0.0, "profile": {"kind": "exponential", "penetration_depth": 0.1}},
- "supports": [{"edge": "x_min", "kind": "clamped"}], "probes": {"tip": [30.0, 2.0, 0.0]}, "illumination": {"kind": "optimise"},
- "objective": {"kind": "position", "probe": "tip", "target": [24.0, 2.0, 14.0]},
- "constraints": {"illuminated_fraction_max": 0.5}, "filter": {"radius": 1.2, "projection": {"eta": 0.5, "beta_max": 8.0}},
- "optimizer": {"method": "mma", "max_iterations": 60, "tolerance": 1e-5, "move_limit": 0.2}}"#;
+use serde_json::json;
+
+/// The 30 × 4 strip on 30 × 2 cells whose tip is to reach (24, 2, 14) with at most half of
+/// it lit.
+fn base() -> Design {
+    Design::cantilever("swsmall", [30.0, 4.0], [30, 2], -0.1)
+        .optimised()
+        .position("tip", [24.0, 2.0, 14.0])
+        .area_limit(0.5)
+        .filter(1.2)
+        .projection(0.5, 8.0)
+        .mma(60, 1e-5, 0.2)
+}
+
+/// A sweep file's contents: the targets origin + r · span for the ratios r.
+fn sweep(base: &str, ratios: &[f64], origin: [f64; 3], span: [f64; 3]) -> serde_json::Value {
+    json!({"base": base, "ratios": ratios, "origin": origin, "span": span})
+}
+
+/// The sweep of `base.json` along (−6, 0, 14) from the tip's rest position (30, 2, 0).
+fn tip_sweep(ratios: &[f64]) -> String {
+    sweep("base.json", ratios, [30.0, 2.0, 0.0], [-6.0, 0.0, 14.0]).to_string()
+}
 
 /// Least squares by the normal equations (AᵀA) c = Aᵀy with Gaussian elimination: an
 /// independent route from the tool's QR.
@@ -48,27 +65,15 @@ fn normal_equations(x: &[f64], y: &[f64], degree: usize) -> Vec<f64> {
     (0..m).map(|i| a[i][m] / a[i][i]).collect()
 }
 
-fn write(dir: &Path, name: &str, text: &str) -> String {
-    let f = dir.join(name);
-    std::fs::write(&f, text).unwrap();
-    f.to_str().unwrap().to_string()
-}
-
 #[test]
 fn fit_matches_direct_least_squares() {
-    let dir = std::env::temp_dir().join(format!("lce-inv-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    write(&dir, "base.json", BASE);
-    let sweep = write(
-        &dir,
-        "sweep.json",
-        r#"{"base": "base.json", "ratios": [0.6, 0.7, 0.8, 0.9, 1.0], "origin": [30.0, 2.0, 0.0], "span": [-6.0, 0.0, 14.0]}"#,
-    );
+    let dir = Scratch::new("fit");
+    dir.design("base.json", &base());
+    let sweep = dir.write("sweep.json", &tip_sweep(&[0.6, 0.7, 0.8, 0.9, 1.0]));
     let out = dir.join("out");
-    let (code, msg) = run(&["inverse", "fit", &sweep, "--out", out.to_str().unwrap()]);
+    let (code, msg) = run(&["inverse", "fit", s(&sweep), "--out", s(&out)]);
     assert_eq!(code, 0, "{msg}");
-    let curve: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("curve.json")).unwrap()).unwrap();
+    let curve = json(&out.join("curve.json"));
     let pts = curve["points"].as_array().unwrap();
     assert_eq!(pts.len(), 5);
     let x: Vec<f64> = pts.iter().map(|p| p["ratio"].as_f64().unwrap()).collect();
@@ -78,12 +83,7 @@ fn fit_matches_direct_least_squares() {
             .join("pattern.png")
             .exists());
     }
-    let c: Vec<f64> = curve["coefficients"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| v.as_f64().unwrap())
-        .collect();
+    let c = floats(&curve["coefficients"]);
     let direct = normal_equations(&x, &y, 2);
     for (a, b) in c.iter().zip(&direct) {
         assert!(
@@ -99,53 +99,41 @@ fn fit_matches_direct_least_squares() {
 
 #[test]
 fn bad_sweeps_exit_2() {
-    let dir = std::env::temp_dir().join(format!("lce-inv-bad-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    write(&dir, "base.json", BASE);
-    write(
-        &dir,
+    let dir = Scratch::new("bad");
+    dir.design("base.json", &base());
+    dir.design(
         "tipbase.json",
-        &BASE.replace(
-            r#"{"kind": "position", "probe": "tip", "target": [24.0, 2.0, 14.0]}"#,
-            r#"{"kind": "tip_displacement", "edge": "x_max", "direction": [0, 0, 1]}"#,
-        ),
+        &base().tip_displacement("x_max", [0.0, 0.0, 1.0]),
     );
+    let (zero, x) = ([0.0, 0.0, 0.0], [1.0, 0.0, 0.0]);
+    let mut unknown = sweep("base.json", &[0.6, 0.7, 0.8], zero, x);
+    unknown["colour"] = json!(1);
     for (tag, text, needle) in [
         (
             "few",
-            r#"{"base": "base.json", "ratios": [0.6, 0.7], "origin": [0, 0, 0], "span": [1, 0, 0]}"#,
+            sweep("base.json", &[0.6, 0.7], zero, x).to_string(),
             "ratios",
         ),
-        (
-            "unknown",
-            r#"{"base": "base.json", "ratios": [0.6, 0.7, 0.8], "origin": [0, 0, 0], "span": [1, 0, 0], "colour": 1}"#,
-            "colour",
-        ),
+        ("unknown", unknown.to_string(), "colour"),
         (
             "missing",
-            r#"{"base": "nope.json", "ratios": [0.6, 0.7, 0.8], "origin": [0, 0, 0], "span": [1, 0, 0]}"#,
+            sweep("nope.json", &[0.6, 0.7, 0.8], zero, x).to_string(),
             "base",
         ),
         (
             "tip",
-            r#"{"base": "tipbase.json", "ratios": [0.6, 0.7, 0.8], "origin": [0, 0, 0], "span": [1, 0, 0]}"#,
+            sweep("tipbase.json", &[0.6, 0.7, 0.8], zero, x).to_string(),
             "position",
         ),
         // target (12, 2, 42) at r = 3: farther from the clamped edge than the strip can reach
         (
             "far",
-            r#"{"base": "base.json", "ratios": [0.6, 0.8, 3.0], "origin": [30.0, 2.0, 0.0], "span": [-6.0, 0.0, 14.0]}"#,
+            tip_sweep(&[0.6, 0.8, 3.0]),
             "ratio 3: the target (12.000, 2.000, 42.000) cannot be reached",
         ),
     ] {
-        let f = write(&dir, &format!("{tag}.json"), text);
-        let (code, msg) = run(&[
-            "inverse",
-            "fit",
-            &f,
-            "--out",
-            dir.join(tag).to_str().unwrap(),
-        ]);
+        let f = dir.write(&format!("{tag}.json"), &text);
+        let (code, msg) = run(&["inverse", "fit", s(&f), "--out", s(&dir.join(tag))]);
         assert_eq!(code, 2, "{tag}: {msg}");
         assert!(
             msg.contains(&format!("{tag}.json")) && msg.contains(needle),
@@ -168,38 +156,37 @@ fn bad_sweeps_exit_2() {
 }
 
 /// A curve file by hand (no fit needed: the targets are rejected before any pattern is read).
-fn hand_curve(dir: &Path, coefficients: &str) -> String {
-    let base = dir.join("base.json");
-    write(
-        dir,
-        "curve.json",
-        &format!(
-            r#"{{"design": "swsmall", "base": {:?}, "coefficients": {coefficients}, "r_squared": 1.0,
-                "origin": [30.0, 2.0, 0.0], "span": [-6.0, 0.0, 14.0],
-                "points": [{{"ratio": 0.6, "center": 26.0, "folder": "none"}}, {{"ratio": 0.8, "center": 18.0, "folder": "none"}},
-                           {{"ratio": 1.0, "center": 10.0, "folder": "none"}}]}}"#,
-            base.to_str().unwrap()
-        ),
-    )
+fn hand_curve(dir: &Scratch, coefficients: &[f64]) -> PathBuf {
+    let point =
+        |ratio: f64, center: f64| json!({"ratio": ratio, "center": center, "folder": "none"});
+    let curve = json!({
+        "design": "swsmall",
+        "base": s(&dir.join("base.json")),
+        "coefficients": coefficients,
+        "r_squared": 1.0,
+        "origin": [30.0, 2.0, 0.0],
+        "span": [-6.0, 0.0, 14.0],
+        "points": [point(0.6, 26.0), point(0.8, 18.0), point(1.0, 10.0)],
+    });
+    dir.write("curve.json", &curve.to_string())
 }
 
 #[test]
 fn unreachable_lookup_targets_exit_2() {
-    let dir = std::env::temp_dir().join(format!("lce-inv-unreach-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    write(&dir, "base.json", BASE);
+    let dir = Scratch::new("unreach");
+    dir.design("base.json", &base());
     // c(r) = 50 − 40 r: on the shell (0 ≤ c ≤ 30) for r in [0.5, 1.25]
-    let curve = hand_curve(&dir, "[-40.0, 50.0]");
+    let curve = hand_curve(&dir, &[-40.0, 50.0]);
     let out = dir.join("out");
     let lookup = |t: &str| {
         run(&[
             "inverse",
             "lookup",
-            &curve,
+            s(&curve),
             "--targets",
             t,
             "--out",
-            out.to_str().unwrap(),
+            s(&out),
         ])
     };
     // out of reach of any pattern (checked before the curve's centre)
@@ -226,40 +213,34 @@ fn unreachable_lookup_targets_exit_2() {
     // nothing was solved or written
     assert!(!out.exists());
     // a curve without usable coefficients
-    let curve = hand_curve(&dir, "[]");
-    let (code, msg) = run(&["inverse", "lookup", &curve, "--target", "0.7"]);
+    let curve = hand_curve(&dir, &[]);
+    let (code, msg) = run(&["inverse", "lookup", s(&curve), "--target", "0.7"]);
     assert_eq!(code, 2, "{msg}");
     assert!(msg.contains("'coefficients'"), "{msg}");
 }
 
 #[test]
 fn lookup_warns_on_extrapolation_and_rejects_a_curve_of_another_design() {
-    let dir = std::env::temp_dir().join(format!("lce-inv-look-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    write(&dir, "base.json", BASE);
-    let sweep = write(
-        &dir,
-        "sweep.json",
-        r#"{"base": "base.json", "ratios": [0.6, 0.8, 1.0], "origin": [30.0, 2.0, 0.0], "span": [-6.0, 0.0, 14.0]}"#,
-    );
+    let dir = Scratch::new("look");
+    dir.design("base.json", &base());
+    let sweep = dir.write("sweep.json", &tip_sweep(&[0.6, 0.8, 1.0]));
     let fit = dir.join("fit");
-    let (code, msg) = run(&["inverse", "fit", &sweep, "--out", fit.to_str().unwrap()]);
+    let (code, msg) = run(&["inverse", "fit", s(&sweep), "--out", s(&fit)]);
     assert_eq!(code, 0, "{msg}");
     let curve = fit.join("curve.json");
-    let curve = curve.to_str().unwrap();
+    // `inverse lookup` of the fitted curve at the ratio `target`, into `dir/out`
+    let lookup = |target: &str, refine: &[&str], out: &str| {
+        let out = dir.join(out);
+        let mut args = vec!["inverse", "lookup", s(&curve), "--target", target];
+        args.extend(refine);
+        args.extend(["--out", s(&out)]);
+        run(&args)
+    };
     // inside the range: no warning; outside: a warning and extrapolation, still exit 0
-    let (code, msg) = run(&[
-        "inverse",
-        "lookup",
-        curve,
-        "--target",
-        "0.7",
-        "--out",
-        dir.join("in").to_str().unwrap(),
-    ]);
+    let (code, msg) = lookup("0.7", &[], "in");
     assert_eq!(code, 0, "{msg}");
     assert!(!msg.contains("extrapolat"), "{msg}");
-    // without --refine: exactly the SPEC columns
+    // without --refine: exactly the lookup.csv columns of docs/design-files.md
     let csv = std::fs::read_to_string(dir.join("in").join("lookup.csv")).unwrap();
     assert_eq!(
         csv.lines().next().unwrap(),
@@ -270,18 +251,8 @@ fn lookup_warns_on_extrapolation_and_rejects_a_curve_of_another_design() {
         .join("lookup-0.7000")
         .join("refined")
         .exists());
-    // --refine: refined columns after the SPEC ones, a refined/ folder, lookup.json fields
-    let (code, msg) = run(&[
-        "inverse",
-        "lookup",
-        curve,
-        "--target",
-        "0.7",
-        "--refine",
-        "4",
-        "--out",
-        dir.join("ref").to_str().unwrap(),
-    ]);
+    // --refine: the refined columns after those, a refined/ folder, lookup.json fields
+    let (code, msg) = lookup("0.7", &["--refine", "4"], "ref");
     assert_eq!(code, 0, "{msg}");
     assert!(msg.contains("refined by"), "{msg}");
     let csv = std::fs::read_to_string(dir.join("ref").join("lookup.csv")).unwrap();
@@ -298,9 +269,7 @@ fn lookup_warns_on_extrapolation_and_rejects_a_curve_of_another_design() {
     assert_eq!(row.len(), 15);
     assert!(row[14] >= 1.0 && row[14] <= 4.0, "{row:?}");
     let refined = dir.join("ref").join("lookup-0.7000").join("refined");
-    let res: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(refined.join("result.json")).unwrap())
-            .unwrap();
+    let res = result(&refined);
     assert_eq!(res["command"], "inverse lookup --refine");
     assert!((res["error"].as_f64().unwrap() - row[12]).abs() < 1e-12);
     let hist = std::fs::read_to_string(refined.join("history.csv")).unwrap();
@@ -310,34 +279,18 @@ fn lookup_warns_on_extrapolation_and_rejects_a_curve_of_another_design() {
         .lines()
         .skip(1)
         .all(|l| l.split(',').nth(5) == Some("8")));
-    let (code, msg) = run(&[
-        "inverse",
-        "lookup",
-        curve,
-        "--target",
-        "1.3",
-        "--out",
-        dir.join("out").to_str().unwrap(),
-    ]);
+    let (code, msg) = lookup("1.3", &[], "out");
     assert_eq!(code, 0, "{msg}");
     assert!(
         msg.contains("outside the fitted range") && msg.contains("extrapolating"),
         "{msg}"
     );
     // no target
-    let (code, msg) = run(&["inverse", "lookup", curve]);
+    let (code, msg) = run(&["inverse", "lookup", s(&curve)]);
     assert_eq!(code, 2, "{msg}");
     // the base file now holds another design
-    write(&dir, "base.json", &BASE.replace("\"swsmall\"", "\"other\""));
-    let (code, msg) = run(&[
-        "inverse",
-        "lookup",
-        curve,
-        "--target",
-        "0.7",
-        "--out",
-        dir.join("x").to_str().unwrap(),
-    ]);
+    dir.design("base.json", &base().set("name", "other"));
+    let (code, msg) = lookup("0.7", &[], "x");
     assert_eq!(code, 2, "{msg}");
     assert!(
         msg.contains("curve.json") && msg.contains("'design'"),

@@ -1,51 +1,42 @@
-//! `lce-design inverse lookup` on the shipped sweep (issue 5, Must show b): at the
+//! `lce-design inverse lookup` on the shipped sweep (designs/pinch-sweep.json): at the
 //! intermediate ratios 0.65, 0.75, 0.85, 0.95 the looked-up pattern, verified by a forward
 //! analysis, reaches within 2% of L of the wanted position, and after `--refine 20` within
-//! 0.5%. One fit and one lookup run serve both checks (the fit is most of the time).
+//! 0.5%; the refined pattern.csv, simulated again, gives the reported tip position. One fit
+//! and one lookup run serve both checks (the fit is most of the time).
 
 mod common;
-use common::run_ok as run;
-
-fn dist(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).powi(2))
-        .sum::<f64>()
-        .sqrt()
-}
+use common::{distance, json, probe_position, result, run_ok as run, s, shipped, Scratch};
 
 #[test]
 fn lookup_at_intermediate_ratios_reaches_the_targets() {
-    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
-    let dir = std::env::temp_dir().join(format!("lce-lookup-{}", std::process::id()));
+    let dir = Scratch::new("lookup");
     let fit = dir.join("fit");
     run(&[
         "inverse",
         "fit",
-        &format!("{root}/designs/pinch-sweep.json"),
+        s(&shipped("pinch-sweep.json")),
         "--out",
-        fit.to_str().unwrap(),
+        s(&fit),
     ]);
-    let curve: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(fit.join("curve.json")).unwrap()).unwrap();
+    let curve = json(&fit.join("curve.json"));
     let r2 = curve["r_squared"].as_f64().unwrap();
     assert!(r2 >= 0.95, "R² {r2}");
     let look = dir.join("look");
     let msg = run(&[
         "inverse",
         "lookup",
-        fit.join("curve.json").to_str().unwrap(),
+        s(&fit.join("curve.json")),
         "--targets",
         "0.65,0.75,0.85,0.95",
         "--refine",
         "20",
         "--out",
-        look.to_str().unwrap(),
+        s(&look),
     ]);
     assert!(!msg.contains("extrapolat"), "{msg}");
     let csv = std::fs::read_to_string(look.join("lookup.csv")).unwrap();
     let mut lines = csv.lines();
-    // the SPEC columns, then the refined ones
+    // the lookup.csv columns of docs/design-files.md, then the refined ones
     assert_eq!(
         lines.next().unwrap(),
         "ratio,wanted_x,wanted_y,wanted_z,reached_x,reached_y,reached_z,error,error_percent_of_length,\
@@ -59,11 +50,11 @@ fn lookup_at_intermediate_ratios_reaches_the_targets() {
         assert_eq!(r.len(), 15);
         assert_eq!(r[0], want);
         assert!(
-            (dist(&r[1..4], &r[4..7]) - r[7]).abs() < 1e-9,
+            (distance(&r[1..4], &r[4..7]) - r[7]).abs() < 1e-9,
             "error column"
         );
         assert!(
-            (dist(&r[1..4], &r[9..12]) - r[12]).abs() < 1e-9,
+            (distance(&r[1..4], &r[9..12]) - r[12]).abs() < 1e-9,
             "refined error column"
         );
         assert!((r[13] - 100.0 * r[12] / 60.0).abs() < 1e-9);
@@ -78,9 +69,8 @@ fn lookup_at_intermediate_ratios_reaches_the_targets() {
     assert!(look.join("lookup.md").exists() && look.join("lookup.png").exists());
     let md = std::fs::read_to_string(look.join("lookup.md")).unwrap();
     assert!(md.contains("refined % of L"), "{md}");
-    let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(look.join("lookup.json")).unwrap()).unwrap();
-    let first = &json["targets"][0]["refined"];
+    let lookup = json(&look.join("lookup.json"));
+    let first = &lookup["targets"][0]["refined"];
     assert_eq!(
         first["error"].as_f64().unwrap(),
         rows[0][12],
@@ -99,9 +89,7 @@ fn lookup_at_intermediate_ratios_reaches_the_targets() {
     ] {
         assert!(refined.join(f).exists(), "{f}");
     }
-    let res: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(refined.join("result.json")).unwrap())
-            .unwrap();
+    let res = result(&refined);
     let frac = res["illuminated_fraction"].as_f64().unwrap();
     assert!(frac <= 0.5 + 1e-9, "area limit: {frac}");
     // the reported best iteration: a row of history.csv whose J matches the reported error
@@ -129,22 +117,15 @@ fn lookup_at_intermediate_ratios_reaches_the_targets() {
     let sim = dir.join("sim");
     run(&[
         "simulate",
-        &format!("{root}/designs/pinch.json"),
+        s(&shipped("pinch.json")),
         "--pattern",
-        refined.join("pattern.csv").to_str().unwrap(),
+        s(&refined.join("pattern.csv")),
         "--out",
-        sim.to_str().unwrap(),
+        s(&sim),
     ]);
-    let simres: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(sim.join("result.json")).unwrap()).unwrap();
-    let tip: Vec<f64> = simres["probes"]["tip"]["position"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| v.as_f64().unwrap())
-        .collect();
+    let tip = probe_position(&result(&sim), "tip");
     assert!(
-        dist(&tip, &rows[0][9..12]) < 1e-5,
+        distance(&tip, &rows[0][9..12]) < 1e-5,
         "re-simulated {tip:?} vs {:?}",
         &rows[0][9..12]
     );

@@ -1,86 +1,43 @@
-//! End-to-end optimisation (issue 4, Must show a and e): the tip position of a known
-//! single-band pattern of area fraction S, computed by `simulate`, given as the target of
-//! `optimise`, is reached; every output file is written and follows SPEC §4.
+//! End-to-end optimisation: the tip position of a known single-band pattern of area fraction
+//! S, computed by `simulate`, given as the target of `optimise`, is reached; every output file
+//! is written with the fields and sizes of docs/design-files.md, and the written pattern.csv
+//! simulates back to the reported tip position.
 
 mod common;
-use common::{json, run};
-
-use std::path::{Path, PathBuf};
+use common::{distance, png_size, probe_position, result, run, s, Design, Scratch};
 
 const L: f64 = 30.0;
 
-fn design(illumination: &str, extra: &str) -> String {
-    format!(
-        r#"{{
-  "name": "small",
-  "geometry": {{"kind": "rectangle", "length": {L}, "width": 4.0, "thickness": 1.0}},
-  "mesh": {{"nx": 30, "ny": 2, "element": "tri"}},
-  "material": {{"young": 1.0, "poisson": 0.3}},
-  "actuation": {{"strain_parallel": -0.1, "strain_perpendicular": 0.0, "director_deg": 0.0,
-                "profile": {{"kind": "exponential", "penetration_depth": 0.1}}}},
-  "supports": [{{"edge": "x_min", "kind": "clamped"}}],
-  "probes": {{"tip": [{L}, 2.0, 0.0]}},
-  "illumination": {illumination}{extra}
-}}"#
-    )
-}
-
-fn png_size(p: &Path) -> (u32, u32) {
-    let b = std::fs::read(p).unwrap();
-    assert_eq!(&b[1..4], b"PNG", "{}", p.display());
-    (
-        u32::from_be_bytes(b[16..20].try_into().unwrap()),
-        u32::from_be_bytes(b[20..24].try_into().unwrap()),
-    )
+/// The 30 × 4 strip on 30 × 2 cells, the illumination still to be given.
+fn strip() -> Design {
+    Design::cantilever("small", [L, 4.0], [30, 2], -0.1)
 }
 
 #[test]
 fn optimise_reaches_the_tip_position_of_a_known_band_and_writes_every_output() {
-    let dir: PathBuf = std::env::temp_dir().join(format!("lce-opt-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("opt");
     // 1. the tip position of a lit band [9, 24] × width (S = 0.5)
-    let band = dir.join("band.json");
-    std::fs::write(
-        &band,
-        design(r#"{"kind": "rects", "rects": [[9.0, 0.0, 24.0, 4.0]]}"#, ""),
-    )
-    .unwrap();
-    let (code, msg) = run(&[
-        "simulate",
-        band.to_str().unwrap(),
-        "--out",
-        dir.join("band").to_str().unwrap(),
-    ]);
+    let band = dir.design("band.json", &strip().lit_rects(&[[9.0, 0.0, 24.0, 4.0]]));
+    let (code, msg) = run(&["simulate", s(&band), "--out", s(&dir.join("band"))]);
     assert_eq!(code, 0, "{msg}");
-    let r = json(&dir.join("band/result.json"));
-    let target: Vec<f64> = r["probes"]["tip"]["position"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| v.as_f64().unwrap())
-        .collect();
+    let r = result(&dir.join("band"));
+    let target = probe_position(&r, "tip");
     assert!((r["illuminated_fraction"].as_f64().unwrap() - 0.5).abs() < 1e-12);
     // 2. optimise towards it
-    let extra = format!(
-        r#",
-  "objective": {{"kind": "position", "probe": "tip", "target": [{}, {}, {}]}},
-  "constraints": {{"illuminated_fraction_max": 0.5, "non_discreteness_max": 0.02}},
-  "filter": {{"radius": 1.2, "projection": {{"eta": 0.5, "beta_max": 64.0}}}},
-  "optimizer": {{"method": "mma", "max_iterations": 250, "tolerance": 1e-4, "move_limit": 0.2}}"#,
-        target[0], target[1], target[2]
-    );
-    let opt = dir.join("opt.json");
-    std::fs::write(&opt, design(r#"{"kind": "optimise"}"#, &extra)).unwrap();
+    let design = strip()
+        .optimised()
+        .position("tip", [target[0], target[1], target[2]])
+        .area_limit(0.5)
+        .non_discreteness_limit(0.02)
+        .filter(1.2)
+        .projection(0.5, 64.0)
+        .mma(250, 1e-4, 0.2);
+    let opt = dir.design("opt.json", &design);
     let out = dir.join("opt");
-    let (code, msg) = run(&[
-        "optimise",
-        opt.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let (code, msg) = run(&["optimise", s(&opt), "--out", s(&out)]);
     assert_eq!(code, 0, "{msg}");
-    let r = json(&out.join("result.json"));
-    // SPEC §4 fields
+    let r = result(&out);
+    // the result.json fields of docs/design-files.md
     for k in [
         "design",
         "command",
@@ -98,16 +55,8 @@ fn optimise_reaches_the_tip_position_of_a_known_band_and_writes_every_output() {
         assert!(r.get(k).is_some(), "result.json lacks '{k}'");
     }
     assert_eq!(r["command"], "optimise");
-    let pos: Vec<f64> = r["probes"]["tip"]["position"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| v.as_f64().unwrap())
-        .collect();
-    let err = ((pos[0] - target[0]).powi(2)
-        + (pos[1] - target[1]).powi(2)
-        + (pos[2] - target[2]).powi(2))
-    .sqrt();
+    let pos = probe_position(&r, "tip");
+    let err = distance(&pos, &target);
     let frac = r["illuminated_fraction"].as_f64().unwrap();
     let nd = r["non_discreteness"].as_f64().unwrap();
     eprintln!(
@@ -137,21 +86,14 @@ fn optimise_reaches_the_tip_position_of_a_known_band_and_writes_every_output() {
     let back = dir.join("back");
     let (code, msg) = run(&[
         "simulate",
-        opt.to_str().unwrap(),
+        s(&opt),
         "--pattern",
-        out.join("pattern.csv").to_str().unwrap(),
+        s(&out.join("pattern.csv")),
         "--out",
-        back.to_str().unwrap(),
+        s(&back),
     ]);
     assert_eq!(code, 0, "{msg}");
-    let rb = json(&back.join("result.json"));
-    let pb: Vec<f64> = rb["probes"]["tip"]["position"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| v.as_f64().unwrap())
-        .collect();
-    let d = ((pb[0] - pos[0]).powi(2) + (pb[1] - pos[1]).powi(2) + (pb[2] - pos[2]).powi(2)).sqrt();
+    let d = distance(&probe_position(&result(&back), "tip"), &pos);
     assert!(
         d < 1e-6 * L,
         "pattern.csv does not reproduce the optimum: {d}"

@@ -1,41 +1,38 @@
-//! Path objective (issue 4, part of Must show c): one pattern per target, written to its own
-//! folder, and the transition penalty reduces the change between successive patterns.
-//! The targets here are the tips of bands of exactly the allowed area, on the boundary of
-//! what the strip can reach, and the 30 × 2 mesh cannot tune them: errors of 1–3 % of L are
-//! printed, not asserted. The shipped six-target design is held to 1 % in cli_path_design.rs.
+//! Path objective: one pattern per target, written to its own folder with every output, a
+//! target's kept best design reported with that iteration's objective, the path pictures
+//! written, and the transition penalty at least halves the change between successive
+//! patterns. The targets here are the tips of bands of exactly the allowed area, on the
+//! boundary of what the strip can reach, and the 30 × 2 mesh cannot tune them: errors of
+//! 1–3 % of L are printed, not asserted. The shipped six-target design is held to 1 % in
+//! cli_path_design.rs.
 
 mod common;
+use common::{history_objectives, result, run_ok, s, Design, Scratch};
 
-use std::process::Command;
-
-fn design(gamma: f64) -> String {
-    format!(
-        r#"{{"name": "pathsmall", "geometry": {{"kind": "rectangle", "length": 30.0, "width": 4.0, "thickness": 1.0}},
- "mesh": {{"nx": 30, "ny": 2, "element": "tri"}}, "material": {{"young": 1.0, "poisson": 0.3}},
- "actuation": {{"strain_parallel": -0.1, "strain_perpendicular": 0.0, "director_deg": 0.0, "profile": {{"kind": "exponential", "penetration_depth": 0.1}}}},
- "supports": [{{"edge": "x_min", "kind": "clamped"}}], "probes": {{"tip": [30.0, 2.0, 0.0]}}, "illumination": {{"kind": "optimise"}},
- "objective": {{"kind": "path", "probe": "tip", "targets": [[26.814, 2.0, 11.499], [27.460, 2.0, 9.320], [28.105, 2.0, 7.141]], "transition_penalty": {gamma}}},
- "constraints": {{"illuminated_fraction_max": 0.4}}, "filter": {{"radius": 1.2, "projection": {{"eta": 0.5, "beta_max": 16.0}}}},
- "optimizer": {{"method": "mma", "max_iterations": 80, "tolerance": 1e-5, "move_limit": 0.2}}}}"#
-    )
+/// The 30 × 4 strip tracing three tip positions with transition penalty `gamma`.
+fn design(gamma: f64) -> Design {
+    Design::cantilever("pathsmall", [30.0, 4.0], [30, 2], -0.1)
+        .optimised()
+        .path(
+            "tip",
+            &[
+                [26.814, 2.0, 11.499],
+                [27.460, 2.0, 9.320],
+                [28.105, 2.0, 7.141],
+            ],
+        )
+        .transition_penalty(gamma)
+        .area_limit(0.4)
+        .filter(1.2)
+        .projection(0.5, 16.0)
+        .mma(80, 1e-5, 0.2)
 }
 
-fn run(gamma: f64, tag: &str) -> serde_json::Value {
-    let dir = std::env::temp_dir().join(format!("lce-path-{}-{tag}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let f = dir.join("d.json");
-    std::fs::write(&f, design(gamma)).unwrap();
+fn optimise(gamma: f64, tag: &str) -> serde_json::Value {
+    let dir = Scratch::new(tag);
+    let f = dir.design("d.json", &design(gamma));
     let out = dir.join("out");
-    let o = Command::new(env!("CARGO_BIN_EXE_lce-design"))
-        .args([
-            "optimise",
-            f.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    run_ok(&["optimise", s(&f), "--out", s(&out)]);
     for k in 1..=3 {
         for file in [
             "result.json",
@@ -54,17 +51,15 @@ fn run(gamma: f64, tag: &str) -> serde_json::Value {
     // a target that reports its kept best design reports that iteration's evaluation
     for k in 1..=3 {
         let sub = out.join(format!("target-{k:02}"));
-        let r: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(sub.join("result.json")).unwrap())
-                .unwrap();
+        let r = result(&sub);
         if let Some(it) = r["best_iteration"].as_u64() {
-            let j = common::history_objectives(&sub.join("history.csv"))[it as usize - 1];
+            let j = history_objectives(&sub.join("history.csv"))[it as usize - 1];
             let reported = r["objective"].as_f64().unwrap();
             // the report re-solves the kept design from another start: both equilibria meet
             // the Newton tolerance (1e-8 of the reference force) but are not the same state,
-            // and the tip may differ by a few 1e-8 L (4e-8 L measured). With
-            // J = |x_tip − target|²/L² that moves J by 2|x_tip − target|/L · δ/L, so allow
-            // a tip difference of 2.5e-7 L; another design of the run differs far more
+            // and the tip may differ by a few 1e-8 L. With J = |x_tip − target|²/L² that
+            // moves J by 2|x_tip − target|/L · δ/L, so allow a tip difference of 2.5e-7 L;
+            // another design of the run differs far more
             let allowed = 1e-6 * j.abs() + 5e-7 * j.abs().sqrt();
             assert!(
                 (j - reported).abs() <= allowed,
@@ -77,7 +72,7 @@ fn run(gamma: f64, tag: &str) -> serde_json::Value {
     assert_eq!(&gif[0..6], b"GIF89a");
     // one image descriptor (0x2C after a graphic control block) per target at least
     assert!(gif.windows(2).filter(|w| w == &[0x00, 0x2C]).count() >= 3);
-    serde_json::from_str(&std::fs::read_to_string(out.join("result.json")).unwrap()).unwrap()
+    result(&out)
 }
 
 #[test]
@@ -97,8 +92,8 @@ fn transition_penalty_reduces_pattern_changes() {
             .map(|x| x["pattern_change"].as_f64().unwrap())
             .sum()
     };
-    let free = total(&run(0.0, "free"));
-    let penalised = total(&run(1e-3, "pen"));
+    let free = total(&optimise(0.0, "free"));
+    let penalised = total(&optimise(1e-3, "pen"));
     eprintln!("mean |Δρ| summed over the path: {free:.4} without, {penalised:.4} with the penalty");
     assert!(penalised < 0.5 * free, "{penalised} vs {free}");
 }

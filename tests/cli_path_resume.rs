@@ -1,40 +1,35 @@
-//! Checkpoint and resume of a path run (issue 4, Must show d, for the path objective): a path
-//! optimisation stopped in the middle of a target, resumed, stopped again exactly at the end
-//! of a target and resumed to the end, reaches the same per-target designs, iteration counts,
-//! histories and tip positions as an uninterrupted run (to 1e-12; in fact bitwise), and the
-//! same path.png and path.gif; so does one stopped at the end of the first target. A damaged
-//! checkpoint, one that does not fit its design, or one resumed with another design's file is
-//! refused with exit status 2.
+//! Checkpoint and resume of a path run: a path optimisation stopped in the middle of a target,
+//! resumed, stopped again exactly at the end of a target and resumed to the end, reaches the
+//! same per-target designs, iteration counts, histories and tip positions as an uninterrupted
+//! run (to 1e-12; in fact bitwise), and the same path.png and path.gif; so does one stopped at
+//! the end of the first target. A damaged checkpoint, one that does not fit its design, or one
+//! resumed with another design's file is refused with exit status 2.
 
 mod common;
-use common::{json, lce, s};
+use common::{history_without_seconds, json, lce, pattern_levels, result, run_ok, s};
+use common::{Design, Scratch};
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use serde_json::Value;
+use serde_json::{json, Value};
 
-fn design(name: &str, gamma: f64) -> String {
-    format!(
-        r#"{{"name": "{name}", "geometry": {{"kind": "rectangle", "length": 20.0, "width": 2.0, "thickness": 1.0}},
- "mesh": {{"nx": 20, "ny": 2, "element": "tri"}}, "material": {{"young": 1.0, "poisson": 0.3}},
- "actuation": {{"strain_parallel": -0.1, "strain_perpendicular": 0.0, "director_deg": 0.0, "profile": {{"kind": "exponential", "penetration_depth": 0.1}}}},
- "supports": [{{"edge": "x_min", "kind": "clamped"}}], "probes": {{"tip": [20.0, 1.0, 0.0]}}, "illumination": {{"kind": "optimise"}},
- "objective": {{"kind": "path", "probe": "tip", "targets": [[18.9, 1.0, 6.0], [19.2, 1.0, 5.0], [19.5, 1.0, 4.0]], "transition_penalty": {gamma}}},
- "constraints": {{"illuminated_fraction_max": 0.4}}, "filter": {{"radius": 1.2, "projection": {{"eta": 0.5, "beta_max": 4.0}}}},
- "optimizer": {{"method": "mma", "max_iterations": 60, "tolerance": 1e-3, "move_limit": 0.2}}}}"#
-    )
+/// The 20 × 2 strip on 20 × 2 cells tracing three tip positions with transition penalty
+/// `gamma`.
+fn design(name: &str, gamma: f64) -> Design {
+    Design::cantilever(name, [20.0, 2.0], [20, 2], -0.1)
+        .optimised()
+        .path(
+            "tip",
+            &[[18.9, 1.0, 6.0], [19.2, 1.0, 5.0], [19.5, 1.0, 4.0]],
+        )
+        .transition_penalty(gamma)
+        .area_limit(0.4)
+        .filter(1.2)
+        .projection(0.5, 4.0)
+        .mma(60, 1e-3, 0.2)
 }
 
-fn ok(args: &[&str]) {
-    let o = lce(args);
-    assert!(
-        o.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-}
-
-/// Exit status 2 and a message containing `words`.
+/// Exit status 2 and a standard error containing `words`.
 fn refused(args: &[&str], words: &str) {
     let o = lce(args);
     let err = String::from_utf8_lossy(&o.stderr);
@@ -43,27 +38,6 @@ fn refused(args: &[&str], words: &str) {
         err.contains(words),
         "{args:?}: expected '{words}' in: {err}"
     );
-}
-
-fn levels(p: &Path) -> Vec<f64> {
-    std::fs::read_to_string(p)
-        .unwrap()
-        .lines()
-        .skip(1)
-        .map(|l| l.rsplit(',').next().unwrap().parse().unwrap())
-        .collect()
-}
-
-/// history.csv without the timing column.
-fn history(p: &Path) -> Vec<String> {
-    std::fs::read_to_string(p)
-        .unwrap()
-        .lines()
-        .map(|l| {
-            let c: Vec<&str> = l.split(',').collect();
-            c[..c.len() - 1].join(",")
-        })
-        .collect()
 }
 
 fn close(a: &Value, b: &Value, what: &str) {
@@ -77,7 +51,7 @@ fn close(a: &Value, b: &Value, what: &str) {
 /// Two finished path runs agree: per target the status, iteration count, reached position,
 /// error, pattern change, design (pattern.csv), objective and history, and the path pictures.
 fn same_path(a: &Path, b: &Path) {
-    let (ra, rb) = (json(&a.join("result.json")), json(&b.join("result.json")));
+    let (ra, rb) = (result(a), result(b));
     assert_eq!(rb["status"], ra["status"]);
     assert!(rb.get("stop").is_none());
     let (ta, tb) = (
@@ -99,22 +73,19 @@ fn same_path(a: &Path, b: &Path) {
         }
         let folder = x["folder"].as_str().unwrap();
         let (pa, pb) = (
-            levels(&a.join(folder).join("pattern.csv")),
-            levels(&b.join(folder).join("pattern.csv")),
+            pattern_levels(&a.join(folder).join("pattern.csv")),
+            pattern_levels(&b.join(folder).join("pattern.csv")),
         );
         assert_eq!(pa.len(), pb.len());
         for (u, v) in pa.iter().zip(&pb) {
             assert!((u - v).abs() <= 1e-12, "{what}: level {u} vs {v}");
         }
-        let (sa, sb) = (
-            json(&a.join(folder).join("result.json")),
-            json(&b.join(folder).join("result.json")),
-        );
+        let (sa, sb) = (result(&a.join(folder)), result(&b.join(folder)));
         close(&sa["objective"], &sb["objective"], &what);
         assert_eq!(sa["iterations"], sb["iterations"], "{what}");
         assert_eq!(
-            history(&a.join(folder).join("history.csv")),
-            history(&b.join(folder).join("history.csv")),
+            history_without_seconds(&a.join(folder).join("history.csv")),
+            history_without_seconds(&b.join(folder).join("history.csv")),
             "{what}"
         );
     }
@@ -132,16 +103,13 @@ fn same_path(a: &Path, b: &Path) {
 #[test]
 fn path_run_stopped_inside_a_target_resumes_to_the_same_path() {
     let t0 = std::time::Instant::now();
-    let dir: PathBuf = std::env::temp_dir().join(format!("lce-path-resume-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let f = dir.join("d.json");
-    std::fs::write(&f, design("pathresume", 1e-3)).unwrap();
+    let dir = Scratch::new("resume");
+    let f = dir.design("d.json", &design("pathresume", 1e-3));
     let (a, b) = (dir.join("a"), dir.join("b"));
 
     // uninterrupted, no checkpoints at all
-    ok(&["optimise", s(&f), "--out", s(&a), "--checkpoint-every", "0"]);
-    let ra = json(&a.join("result.json"));
+    run_ok(&["optimise", s(&f), "--out", s(&a), "--checkpoint-every", "0"]);
+    let ra = result(&a);
     let its: Vec<usize> = ra["targets"]
         .as_array()
         .unwrap()
@@ -154,7 +122,7 @@ fn path_run_stopped_inside_a_target_resumes_to_the_same_path() {
 
     // stop inside target 2 (with checkpoints every 7 iterations on the way) ...
     let inside = its[0] + its[1] / 2;
-    ok(&[
+    run_ok(&[
         "optimise",
         s(&f),
         "--out",
@@ -164,7 +132,7 @@ fn path_run_stopped_inside_a_target_resumes_to_the_same_path() {
         "--stop-after",
         &inside.to_string(),
     ]);
-    let rb = json(&b.join("result.json"));
+    let rb = result(&b);
     assert_eq!(rb["status"], "max_iterations");
     assert!(rb["stop"].as_str().unwrap().contains("in target 2 of 3"));
     let t = rb["targets"].as_array().unwrap();
@@ -180,14 +148,14 @@ fn path_run_stopped_inside_a_target_resumes_to_the_same_path() {
 
     // ... resume and stop exactly where target 2 ends ...
     let boundary = its[0] + its[1];
-    ok(&[
+    run_ok(&[
         "optimise",
         "--resume",
         s(&b),
         "--stop-after",
         &boundary.to_string(),
     ]);
-    let rb = json(&b.join("result.json"));
+    let rb = result(&b);
     assert_eq!(rb["status"], "max_iterations");
     assert!(rb["stop"]
         .as_str()
@@ -199,12 +167,12 @@ fn path_run_stopped_inside_a_target_resumes_to_the_same_path() {
     assert_eq!(ck["driver"]["iteration"], 0);
 
     // ... and resume to the end (giving the design file too: it is the checkpoint's)
-    ok(&["optimise", s(&f), "--resume", s(&b)]);
+    run_ok(&["optimise", s(&f), "--resume", s(&b)]);
     same_path(&a, &b);
 
     // a stop at the end of target 1 (whichever way it ended), resumed without checkpoints
     let c = dir.join("c");
-    ok(&[
+    run_ok(&[
         "optimise",
         s(&f),
         "--out",
@@ -217,32 +185,30 @@ fn path_run_stopped_inside_a_target_resumes_to_the_same_path() {
     let ck = json(&c.join("checkpoint.json"));
     assert_eq!(ck["path"]["target"], 1);
     assert_eq!(ck["driver"]["iteration"], 0);
-    ok(&["optimise", "--resume", s(&c), "--checkpoint-every", "0"]);
+    run_ok(&["optimise", "--resume", s(&c), "--checkpoint-every", "0"]);
     same_path(&a, &c);
 
     // a damaged checkpoint: cut short, or one number changed
     let good = std::fs::read_to_string(b.join("checkpoint.json")).unwrap();
     let c = dir.join("damaged");
-    std::fs::create_dir_all(&c).unwrap();
-    std::fs::write(c.join("checkpoint.json"), &good[..good.len() / 2]).unwrap();
+    dir.write("damaged/checkpoint.json", &good[..good.len() / 2]);
     refused(&["optimise", "--resume", s(&c)], "damaged");
     let mut v: Value = serde_json::from_str(&good).unwrap();
-    v["path"]["finished"][0]["rho"][3] = serde_json::json!(0.123);
-    std::fs::write(c.join("checkpoint.json"), v.to_string()).unwrap();
+    v["path"]["finished"][0]["rho"][3] = json!(0.123);
+    dir.write("damaged/checkpoint.json", &v.to_string());
     refused(&["optimise", "--resume", s(&c)], "checksum");
-    // a checkpoint (without checksum, as older ones) whose state does not fit its design
+    // a checkpoint (without checksum, as older ones) whose state does not fit its design:
+    // the design it carries has 20 × 4 cells instead of 20 × 2
     let mut v: Value = serde_json::from_str(&good).unwrap();
     v.as_object_mut().unwrap().remove("checksum");
-    let other_mesh = v["design"]
-        .as_str()
-        .unwrap()
-        .replace(r#""nx": 20, "ny": 2"#, r#""nx": 20, "ny": 4"#);
-    v["design"] = Value::String(other_mesh);
-    std::fs::write(c.join("checkpoint.json"), v.to_string()).unwrap();
+    let mut other_mesh: Value = serde_json::from_str(v["design"].as_str().unwrap()).unwrap();
+    assert_eq!(other_mesh["mesh"]["ny"], 2);
+    other_mesh["mesh"]["ny"] = json!(4);
+    v["design"] = Value::String(other_mesh.to_string());
+    dir.write("damaged/checkpoint.json", &v.to_string());
     refused(&["optimise", "--resume", s(&c)], "does not fit its design");
     // resuming with another design's file
-    let g = dir.join("other.json");
-    std::fs::write(&g, design("pathresume-other", 0.0)).unwrap();
+    let g = dir.design("other.json", &design("pathresume-other", 0.0));
     refused(
         &["optimise", s(&g), "--resume", s(&b)],
         "belongs to another design",
@@ -253,5 +219,4 @@ fn path_run_stopped_inside_a_target_resumes_to_the_same_path() {
     refused(&["optimise", "--resume", s(&e)], "checkpoint.json");
 
     eprintln!("path resume test: {:.1} s", t0.elapsed().as_secs_f64());
-    let _ = std::fs::remove_dir_all(&dir);
 }

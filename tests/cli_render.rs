@@ -1,26 +1,20 @@
-//! `lce-design render` (SPEC §5): the pattern picture again from a run folder (pattern.csv and
-//! the design.json copy that simulate and optimise write) or from a pattern file and its
-//! design, at report quality (160 mm wide at the given dpi) or as a printable mask at the
-//! shell's true size (dpi / 25.4 pixels per mm, no margin), with the dpi in the PNG's pHYs
-//! chunk; bad resolutions and patterns of another mesh are rejected with exit status 2.
+//! `lce-design render` (docs/design-files.md, Output (`render`)): the pattern picture again
+//! from a run folder (pattern.csv and the design.json copy that simulate and optimise write)
+//! or from a pattern file and its design, at report quality (160 mm wide at the given dpi) or
+//! as a printable mask at the shell's true size (dpi / 25.4 pixels per mm, no margin), with
+//! the dpi in the PNG's pHYs chunk; bad resolutions and patterns of another mesh are rejected
+//! with exit status 2.
 
 mod common;
-use common::{run, s, scratch};
+use common::{run, s, Design, Scratch};
 
 use std::path::{Path, PathBuf};
 
 /// A 30 x 4 mm strip, 15 x 2 cells split in triangles (60 elements), lit in x in [10, 20].
-const STRIP: &str = r#"{
-  "name": "renderstrip",
-  "geometry": {"kind": "rectangle", "length": 30.0, "width": 4.0, "thickness": 1.0},
-  "mesh": {"nx": 15, "ny": 2, "element": "tri"},
-  "material": {"young": 1.0, "poisson": 0.3},
-  "actuation": {"strain_parallel": -0.05, "strain_perpendicular": 0.0, "director_deg": 0.0,
-                "profile": {"kind": "exponential", "penetration_depth": 0.1}},
-  "supports": [{"edge": "x_min", "kind": "clamped"}],
-  "probes": {"tip": [30.0, 2.0, 0.0]},
-  "illumination": {"kind": "rects", "rects": [[10.0, 0.0, 20.0, 4.0]]}
-}"#;
+fn strip() -> Design {
+    Design::cantilever("renderstrip", [30.0, 4.0], [15, 2], -0.05)
+        .lit_rects(&[[10.0, 0.0, 20.0, 4.0]])
+}
 
 /// A decoded PNG: size, channels per pixel, pixels, and the pHYs resolution (pixels per
 /// metre) if present.
@@ -59,16 +53,16 @@ impl Png {
 }
 
 /// The strip simulated into `dir/run`; returns the design file and the run folder.
-fn simulated(dir: &Path) -> (PathBuf, PathBuf) {
-    let f = dir.join("strip.json");
-    std::fs::write(&f, STRIP).unwrap();
+fn simulated(dir: &Scratch) -> (PathBuf, PathBuf) {
+    let text = strip().text();
+    let f = dir.write("strip.json", &text);
     let out = dir.join("run");
     let (code, msg) = run(&["simulate", s(&f), "--out", s(&out)]);
     assert_eq!(code, 0, "{msg}");
     // the folder is self-contained: a copy of the design, the pattern used
     assert_eq!(
         std::fs::read_to_string(out.join("design.json")).unwrap(),
-        STRIP
+        text
     );
     assert!(out.join("pattern.csv").is_file());
     assert!(out.join("pattern.png").is_file());
@@ -77,7 +71,7 @@ fn simulated(dir: &Path) -> (PathBuf, PathBuf) {
 
 #[test]
 fn report_and_mask_of_a_simulated_strip() {
-    let dir = scratch("ok");
+    let dir = Scratch::new("ok");
     let (design, out) = simulated(&dir);
 
     // Report quality: 160 mm wide at the dpi, round(100 * 160 / 25.4) = 630 px; the height
@@ -154,12 +148,11 @@ fn report_and_mask_of_a_simulated_strip() {
     ]);
     assert_eq!(code, 0, "{msg}");
     assert_eq!((Png::read(&to).w, Png::read(&to).h), (1500, 200));
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn bad_resolution_and_foreign_patterns_exit_2() {
-    let dir = scratch("bad");
+    let dir = Scratch::new("bad");
     let (design, out) = simulated(&dir);
     let before: Vec<_> = std::fs::read_dir(&out).unwrap().collect();
 
@@ -181,10 +174,9 @@ fn bad_resolution_and_foreign_patterns_exit_2() {
 
     // a pattern with the wrong number of rows: both files are named
     let short = dir.join("short");
-    std::fs::create_dir_all(&short).unwrap();
     let csv = std::fs::read_to_string(out.join("pattern.csv")).unwrap();
     let cut: String = csv.lines().take(21).map(|l| format!("{l}\n")).collect();
-    std::fs::write(short.join("pattern.csv"), cut).unwrap();
+    dir.write("short/pattern.csv", &cut);
     std::fs::copy(&design, short.join("design.json")).unwrap();
     let (code, msg) = run(&["render", s(&short)]);
     assert_eq!(code, 2, "{msg}");
@@ -195,12 +187,7 @@ fn bad_resolution_and_foreign_patterns_exit_2() {
     assert!(msg.contains("60") && msg.contains("20"), "{msg}");
 
     // as many rows, but of another mesh (30 x 1 cells): the centroids give it away
-    let other = dir.join("other.json");
-    std::fs::write(
-        &other,
-        STRIP.replace(r#""nx": 15, "ny": 2"#, r#""nx": 30, "ny": 1"#),
-    )
-    .unwrap();
+    let other = dir.design("other.json", &strip().mesh(30, 1));
     let (code, msg) = run(&["render", s(&out.join("pattern.csv")), "--design", s(&other)]);
     assert_eq!(code, 2, "{msg}");
     assert!(
@@ -234,31 +221,26 @@ fn bad_resolution_and_foreign_patterns_exit_2() {
     assert_eq!(std::fs::read_dir(&out).unwrap().count(), before.len());
     assert!(!dir.join("x.txt").exists());
     assert!(std::fs::read_dir(&lonely).unwrap().count() == 1);
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn optimise_and_path_folders_carry_the_design() {
-    let dir = scratch("opt");
-    let optimised = STRIP
-        .replace(
-            r#""illumination": {"kind": "rects", "rects": [[10.0, 0.0, 20.0, 4.0]]}"#,
-            r#""illumination": {"kind": "optimise"},
-  "objective": {"kind": "position", "probe": "tip", "target": [29.0, 2.0, 5.0]},
-  "constraints": {"illuminated_fraction_max": 0.4},
-  "filter": {"radius": 1.5},
-  "optimizer": {"method": "mma", "max_iterations": 2, "tolerance": 1e-4, "move_limit": 0.2}"#,
-        )
-        .replace("renderstrip", "renderopt");
-    assert!(optimised.contains("optimise"));
-    let f = dir.join("opt.json");
-    std::fs::write(&f, &optimised).unwrap();
+    let dir = Scratch::new("opt");
+    let optimised = strip()
+        .set("name", "renderopt")
+        .optimised()
+        .position("tip", [29.0, 2.0, 5.0])
+        .area_limit(0.4)
+        .filter(1.5)
+        .mma(2, 1e-4, 0.2);
+    let text = optimised.text();
+    let f = dir.write("opt.json", &text);
     let out = dir.join("single");
     let (code, msg) = run(&["optimise", s(&f), "--out", s(&out)]);
     assert_eq!(code, 0, "{msg}");
     assert_eq!(
         std::fs::read_to_string(out.join("design.json")).unwrap(),
-        optimised
+        text
     );
     let (code, msg) = run(&["render", s(&out), "--mask"]);
     assert_eq!(code, 0, "{msg}");
@@ -266,20 +248,17 @@ fn optimise_and_path_folders_carry_the_design() {
     assert_eq!(Png::read(&out.join("pattern-mask.png")).w, 354);
 
     // a path run: one design.json per target folder; the top folder points there
-    let path = optimised.replace(
-        r#"{"kind": "position", "probe": "tip", "target": [29.0, 2.0, 5.0]}"#,
-        r#"{"kind": "path", "probe": "tip", "targets": [[29.0, 2.0, 5.0], [28.0, 2.0, 7.0]]}"#,
-    );
-    assert!(path.contains("\"path\""));
-    let f = dir.join("path.json");
-    std::fs::write(&f, &path).unwrap();
+    let text = optimised
+        .path("tip", &[[29.0, 2.0, 5.0], [28.0, 2.0, 7.0]])
+        .text();
+    let f = dir.write("path.json", &text);
     let out = dir.join("path");
     let (code, msg) = run(&["optimise", s(&f), "--out", s(&out)]);
     assert_eq!(code, 0, "{msg}");
     for k in ["target-01", "target-02"] {
         assert_eq!(
             std::fs::read_to_string(out.join(k).join("design.json")).unwrap(),
-            path
+            text
         );
     }
     let (code, msg) = run(&["render", s(&out)]);
@@ -291,5 +270,4 @@ fn optimise_and_path_folders_carry_the_design() {
         Png::read(&out.join("target-02/pattern-report.png")).w,
         315 // round(50 * 160 / 25.4)
     );
-    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -8,53 +8,34 @@
 //!   Newton iterations, and `result.json` counts the coarse ones.
 
 mod common;
+use common::{distance, probe_position, result, run_ok, s, Design, Scratch};
 
-use common::{json, run_ok, s, scratch};
-
-fn simulate(design: &serde_json::Value, tag: &str) -> serde_json::Value {
-    let dir = scratch(tag);
-    let file = dir.join("design.json");
-    std::fs::write(&file, design.to_string()).unwrap();
+fn simulate(design: &Design, tag: &str) -> serde_json::Value {
+    let dir = Scratch::new(tag);
+    let file = dir.design("design.json", design);
     let out = dir.join("out");
     run_ok(&["simulate", s(&file), "--out", s(&out)]);
-    json(&out.join("result.json"))
+    result(&out)
 }
 
-fn tip(r: &serde_json::Value) -> Vec<f64> {
-    r["probes"]["tip"]["position"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| v.as_f64().unwrap())
-        .collect()
-}
-
-fn distance(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).powi(2))
-        .sum::<f64>()
-        .sqrt()
+/// Both runs converged, to the same tip within 1e-5: both meet the default tolerance of 1e-8
+/// (the strips are 60 long).
+fn assert_same_answer(with: &serde_json::Value, without: &serde_json::Value) {
+    for r in [with, without] {
+        assert_eq!(r["status"], "converged");
+    }
+    let (a, b) = (probe_position(with, "tip"), probe_position(without, "tip"));
+    let d = distance(&a, &b);
+    assert!(d < 1e-5, "tips {a:?} and {b:?}");
 }
 
 #[test]
 fn secant_steps_from_the_design_file_change_the_work_not_the_answer() {
-    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
-    let base: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(format!("{root}/designs/strip-arc.json")).unwrap(),
-    )
-    .unwrap();
-    let mut plain = base.clone();
-    plain["solver"]["secant_steps"] = serde_json::json!(0);
+    let base = Design::shipped("strip-arc.json");
+    let plain = base.clone().set("solver.secant_steps", 0);
     let with = simulate(&base, "secant-on");
     let without = simulate(&plain, "secant-off");
-    for r in [&with, &without] {
-        assert_eq!(r["status"], "converged");
-    }
-    let (a, b) = (tip(&with), tip(&without));
-    let d = distance(&a, &b);
-    // both meet the default tolerance of 1e-8 (the strip is 60 long)
-    assert!(d < 1e-5, "tips {a:?} and {b:?}");
+    assert_same_answer(&with, &without);
     let steps = |r: &serde_json::Value| r["newton"]["secant_steps"].as_u64().unwrap();
     let iterations = |r: &serde_json::Value| r["newton"]["iterations"].as_u64().unwrap();
     eprintln!(
@@ -71,23 +52,11 @@ fn secant_steps_from_the_design_file_change_the_work_not_the_answer() {
 
 #[test]
 fn the_coarse_start_from_the_design_file_changes_the_work_not_the_answer() {
-    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
-    let mut base: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(format!("{root}/designs/pinch.json")).unwrap(),
-    )
-    .unwrap();
-    base["illumination"] = serde_json::json!({"kind": "uniform", "level": 0.5});
-    let mut plain = base.clone();
-    plain["solver"]["coarse_start"] = serde_json::json!(false);
+    let base = Design::shipped("pinch.json").uniform_light(0.5);
+    let plain = base.clone().set("solver.coarse_start", false);
     let with = simulate(&base, "coarse-on");
     let without = simulate(&plain, "coarse-off");
-    for r in [&with, &without] {
-        assert_eq!(r["status"], "converged");
-    }
-    let (a, b) = (tip(&with), tip(&without));
-    let d = distance(&a, &b);
-    // both meet the default tolerance of 1e-8 (the strip is 60 long)
-    assert!(d < 1e-5, "tips {a:?} and {b:?}");
+    assert_same_answer(&with, &without);
     let newton = |r: &serde_json::Value, k: &str| r["newton"][k].as_u64().unwrap();
     eprintln!(
         "coarse start: {} increment, {} Newton iterations + {} coarse; load stepping: {} \

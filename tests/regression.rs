@@ -17,7 +17,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::{run_ok, s, scratch};
+use common::{history_without_seconds, result, run_ok, s, shipped, Scratch};
 
 fn reference_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/regression")
@@ -59,35 +59,11 @@ fn check(name: &str, got: &str) {
     }
 }
 
-/// history.csv without its last column, `seconds` (asserted to be the last).
-fn history_without_seconds(path: &Path) -> String {
-    let text = std::fs::read_to_string(path).unwrap();
-    let header = text.lines().next().unwrap();
-    assert!(
-        header.ends_with(",seconds"),
-        "{}: seconds is not the last column: {header}",
-        path.display()
-    );
-    let mut out = String::new();
-    for line in text.lines() {
-        let cut = line.rfind(',').unwrap();
-        out.push_str(&line[..cut]);
-        out.push('\n');
-    }
-    out
-}
-
-fn design(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../designs")
-        .join(name)
-}
-
 fn optimise_history(stem: &str) {
-    let out = scratch(&format!("regression-{stem}"));
+    let out = Scratch::new(stem);
     run_ok(&[
         "optimise",
-        s(&design(&format!("{stem}.json"))),
+        s(&shipped(&format!("{stem}.json"))),
         "--out",
         s(&out),
     ]);
@@ -137,7 +113,7 @@ fn gradcheck_lines() {
     for stem in ["pinch", "tip", "path"] {
         let text = run_ok(&[
             "gradcheck",
-            s(&design(&format!("{stem}.json"))),
+            s(&shipped(&format!("{stem}.json"))),
             "--samples",
             "6",
             "--seed",
@@ -155,7 +131,7 @@ fn gradcheck_lines() {
 
 #[test]
 fn benchmark_probes() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs/benchmarks");
+    let dir = shipped("benchmarks");
     let mut names: Vec<_> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().path())
@@ -166,10 +142,9 @@ fn benchmark_probes() {
     let mut all = serde_json::Map::new();
     for p in names {
         let stem = p.file_stem().unwrap().to_str().unwrap().to_string();
-        let out = scratch(&format!("regression-bench-{stem}"));
+        let out = Scratch::new(&format!("bench-{stem}"));
         run_ok(&["simulate", s(&p), "--out", s(&out)]);
-        let r = common::json(&out.join("result.json"));
-        all.insert(stem, r["probes"].clone());
+        all.insert(stem, result(&out)["probes"].clone());
     }
     let text = serde_json::to_string_pretty(&serde_json::Value::Object(all)).unwrap() + "\n";
     check("benchmark-probes.json", &text);

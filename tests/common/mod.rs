@@ -1,10 +1,22 @@
-//! Helpers shared by the end-to-end tests of the `lce-design` binary.
+//! Helpers shared by the end-to-end tests of the `lce-design` binary: running it, design
+//! files ([`design`]), scratch folders ([`scratch`]) and reading its output files.
 
 // each test file is its own crate and uses a part of these
 #![allow(dead_code)]
 
-use std::path::{Path, PathBuf};
+pub mod design;
+pub mod scratch;
+
+// re-exported for the test files that use them
+#[allow(unused_imports)]
+pub use design::{shipped, Design};
+#[allow(unused_imports)]
+pub use scratch::Scratch;
+
+use std::path::Path;
 use std::process::{Command, Output};
+
+use serde_json::Value;
 
 /// Run the binary with `args`.
 pub fn lce(args: &[&str]) -> Output {
@@ -33,22 +45,63 @@ pub fn run_ok(args: &[&str]) -> String {
     text
 }
 
-/// A fresh, empty folder in the temporary directory, unique to this test process and tag.
-pub fn scratch(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("lce-test-{}-{tag}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+/// A JSON file, parsed.
+pub fn json(p: &Path) -> Value {
+    let text = std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    serde_json::from_str(&text).unwrap()
 }
 
-/// A JSON file, parsed.
-pub fn json(p: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
+/// The result.json of the output folder `dir`, parsed.
+pub fn result(dir: &Path) -> Value {
+    json(&dir.join("result.json"))
 }
 
 /// A path as a command-line argument.
 pub fn s(p: &Path) -> &str {
     p.to_str().unwrap()
+}
+
+/// A JSON array of numbers.
+pub fn floats(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap_or_else(|| panic!("not an array: {v}"))
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+/// The deformed position of the probe `probe` in a result.json.
+pub fn probe_position(r: &Value, probe: &str) -> Vec<f64> {
+    floats(&r["probes"][probe]["position"])
+}
+
+/// The Euclidean distance of two points.
+pub fn distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// Width and height of a PNG file (asserted to be one), from its IHDR chunk.
+pub fn png_size(p: &Path) -> (u32, u32) {
+    let b = std::fs::read(p).unwrap();
+    assert_eq!(&b[1..4], b"PNG", "{}", p.display());
+    (
+        u32::from_be_bytes(b[16..20].try_into().unwrap()),
+        u32::from_be_bytes(b[20..24].try_into().unwrap()),
+    )
+}
+
+/// The level column (the last) of a pattern.csv, one value per element.
+pub fn pattern_levels(p: &Path) -> Vec<f64> {
+    std::fs::read_to_string(p)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.rsplit(',').next().unwrap().parse().unwrap())
+        .collect()
 }
 
 /// The objective column (the second) of a run's history.csv, one value per iteration row.
@@ -59,4 +112,23 @@ pub fn history_objectives(p: &Path) -> Vec<f64> {
         .skip(1)
         .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
         .collect()
+}
+
+/// history.csv without its last column, `seconds` (asserted to be the last): the columns
+/// that do not depend on the machine's speed.
+pub fn history_without_seconds(p: &Path) -> String {
+    let text = std::fs::read_to_string(p).unwrap();
+    let header = text.lines().next().unwrap();
+    assert!(
+        header.ends_with(",seconds"),
+        "{}: seconds is not the last column: {header}",
+        p.display()
+    );
+    let mut out = String::new();
+    for line in text.lines() {
+        let cut = line.rfind(',').unwrap();
+        out.push_str(&line[..cut]);
+        out.push('\n');
+    }
+    out
 }
