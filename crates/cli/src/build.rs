@@ -57,7 +57,7 @@ pub fn mesh_of(design: &Design) -> Mesh {
 pub fn build(design: &Design) -> Result<Built, lce_fem::FemError> {
     let mesh = mesh_of(design);
     let edge_nodes =
-        |e: crate::design::Edge| mesh.edges.get(e.as_str()).cloned().unwrap_or_default();
+        |e: crate::design::Edge| mesh.node_sets.get(e.as_str()).cloned().unwrap_or_default();
     let mut supports = Vec::new();
     for s in &design.supports {
         let kind = s.fem_kind();

@@ -70,7 +70,7 @@ pub fn problem(path: &Path, d: &Design, beta: f64) -> Result<IlluminationProblem
             Objective::TipDisplacement {
                 nodes: model
                     .mesh
-                    .edges
+                    .node_sets
                     .get(edge.as_str())
                     .cloned()
                     .unwrap_or_default(),

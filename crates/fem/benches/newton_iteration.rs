@@ -37,12 +37,12 @@ fn main() {
     for &(nx, ny) in &meshes {
         let mesh = Mesh::rectangle(10.0, 2.0, nx, ny, CellKind::Tri);
         let clamp = Support {
-            nodes: mesh.edges["x_min"].clone(),
+            nodes: mesh.node_sets["x_min"].clone(),
             kind: SupportKind::Clamped,
         };
         let loads = edge_loads(
             &mesh,
-            &mesh.edges["x_max"],
+            &mesh.node_sets["x_max"],
             Vector3::new(0.0, 0.0, 1.0),
             Vector3::zeros(),
         );

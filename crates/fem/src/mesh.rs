@@ -1,12 +1,18 @@
-//! Structured shell meshes: rectangles and annuli of triangles or quadrilaterals, named edge
-//! node sets and probe lookup.
+//! Shell meshes: structured rectangles and annuli of triangles or quadrilaterals, meshes
+//! assembled from given parts (an imported mesh), named node and element sets and probe
+//! lookup.
 //!
-//! Every cell (the design element, one illumination level each) is split into two flat
-//! 3-node shell triangles for the finite-element model: a `tri` cell *is* one triangle (the
-//! rectangle's cells are split in two by alternating diagonals), a `quad` cell is modelled as
-//! two triangles that share its illumination level (docs/theory.md §1).
+//! Every cell (the design element, one illumination level each) is made of flat 3-node shell
+//! triangles for the finite-element model: a `tri` cell *is* one triangle (the structured
+//! grid's cells are split in two by alternating diagonals), a `quad` cell is modelled as two
+//! triangles that share its illumination level (docs/theory.md §1).
 
 use std::collections::BTreeMap;
+
+use thiserror::Error;
+
+/// Named sets of indices (nodes or cells), by name.
+pub type NamedSets = BTreeMap<String, Vec<usize>>;
 
 /// Kind of design cell.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -15,7 +21,8 @@ pub enum CellKind {
     Quad,
 }
 
-/// A shell mesh: nodes, finite-element triangles, design cells and named edges.
+/// A shell mesh: nodes, finite-element triangles, design cells and named node and element
+/// sets.
 #[derive(Debug, Clone)]
 pub struct Mesh {
     /// Reference (undeformed) mid-surface node positions.
@@ -24,12 +31,40 @@ pub struct Mesh {
     pub triangles: Vec<[usize; 3]>,
     /// Design cell that owns each triangle.
     pub triangle_cell: Vec<usize>,
-    /// Node lists of the design cells (3 or 4 nodes), for output.
+    /// Node lists of the design cells (polygons: 3 or 4 nodes on the structured meshes), for
+    /// output.
     pub cells: Vec<Vec<usize>>,
-    /// Named edge node sets, ordered along the edge.
-    pub edges: BTreeMap<String, Vec<usize>>,
+    /// Named node sets: the structured meshes' edges (ordered along the edge), or an imported
+    /// mesh's node and line groups. Supports, edge loads and probes name them.
+    pub node_sets: NamedSets,
+    /// Named element sets, as lists of design cells: an imported mesh's surface groups (the
+    /// structured meshes have none).
+    pub element_sets: NamedSets,
     /// A characteristic element size (largest cell side), used for probe tolerances.
     pub element_size: f64,
+}
+
+/// Why the parts given to [`Mesh::new`] do not form a mesh.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+pub enum MeshError {
+    #[error("the mesh has no triangles")]
+    NoTriangles,
+    #[error("{triangles} triangles but {owners} owning cells given")]
+    OwnerCount { triangles: usize, owners: usize },
+    #[error("{what} refers to node {node}, but the mesh has {count} nodes")]
+    NodeOutOfRange {
+        what: String,
+        node: usize,
+        count: usize,
+    },
+    #[error("{what} refers to cell {cell}, but the mesh has {count} cells")]
+    CellOutOfRange {
+        what: String,
+        cell: usize,
+        count: usize,
+    },
+    #[error("cell {cell} has no triangle")]
+    EmptyCell { cell: usize },
 }
 
 /// Result of looking up a probe point.
@@ -44,7 +79,6 @@ impl Mesh {
     /// Rectangle x ∈ [0, length], y ∈ [0, width], z = 0, with nx × ny cells.
     /// Edges: `x_min`, `x_max`, `y_min`, `y_max`.
     pub fn rectangle(length: f64, width: f64, nx: usize, ny: usize, kind: CellKind) -> Mesh {
-        let id = |i: usize, j: usize| j * (nx + 1) + i;
         let mut nodes = Vec::with_capacity((nx + 1) * (ny + 1));
         for j in 0..=ny {
             for i in 0..=nx {
@@ -55,21 +89,9 @@ impl Mesh {
                 ]);
             }
         }
-        let grid: Vec<[usize; 4]> = (0..ny)
-            .flat_map(|j| {
-                (0..nx).map(move |i| [id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)])
-            })
-            .collect();
-        let parity: Vec<bool> = (0..ny)
-            .flat_map(|j| (0..nx).map(move |i| (i + j) % 2 == 0))
-            .collect();
-        let mut edges = BTreeMap::new();
-        edges.insert("x_min".into(), (0..=ny).map(|j| id(0, j)).collect());
-        edges.insert("x_max".into(), (0..=ny).map(|j| id(nx, j)).collect());
-        edges.insert("y_min".into(), (0..=nx).map(|i| id(i, 0)).collect());
-        edges.insert("y_max".into(), (0..=nx).map(|i| id(i, ny)).collect());
         let h = (length / nx as f64).max(width / ny as f64);
-        Self::from_grid(nodes, &grid, &parity, kind, edges, h)
+        let edges = ["x_min", "x_max", "y_min", "y_max"];
+        Self::from_grid(nodes, (nx, ny), edges, kind, h)
     }
 
     /// Annular sector centred at the origin in z = 0: radii [inner, outer], angle from 0 to
@@ -84,7 +106,6 @@ impl Mesh {
         nt: usize,
         kind: CellKind,
     ) -> Mesh {
-        let id = |i: usize, j: usize| j * (nr + 1) + i;
         let angle = angle_deg.to_radians();
         let mut nodes = Vec::with_capacity((nr + 1) * (nt + 1));
         for j in 0..=nt {
@@ -94,37 +115,37 @@ impl Mesh {
                 nodes.push([r * t.cos(), r * t.sin(), 0.0]);
             }
         }
-        let grid: Vec<[usize; 4]> = (0..nt)
-            .flat_map(|j| {
-                (0..nr).map(move |i| [id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)])
-            })
-            .collect();
-        let parity: Vec<bool> = (0..nt)
-            .flat_map(|j| (0..nr).map(move |i| (i + j) % 2 == 0))
-            .collect();
-        let mut edges = BTreeMap::new();
-        edges.insert("r_min".into(), (0..=nt).map(|j| id(0, j)).collect());
-        edges.insert("r_max".into(), (0..=nt).map(|j| id(nr, j)).collect());
-        edges.insert("theta_min".into(), (0..=nr).map(|i| id(i, 0)).collect());
-        edges.insert("theta_max".into(), (0..=nr).map(|i| id(i, nt)).collect());
         let h = ((outer - inner) / nr as f64).max(outer * angle / nt as f64);
-        Self::from_grid(nodes, &grid, &parity, kind, edges, h)
+        let edges = ["r_min", "r_max", "theta_min", "theta_max"];
+        Self::from_grid(nodes, (nr, nt), edges, kind, h)
     }
 
-    /// Split each grid cell [a, b, c, d] (counter-clockwise) into two triangles; `parity`
-    /// chooses the diagonal (a–c or b–d) so that neighbouring cells alternate.
+    /// The mesh of an (ni + 1) × (nj + 1) grid of nodes, node (i, j) at index j (ni + 1) + i.
+    /// Each grid cell [a, b, c, d] (counter-clockwise) is split into two triangles along the
+    /// diagonal a–c where i + j is even and b–d where it is odd, so that neighbouring cells
+    /// alternate. `edges` names the node sets i = 0, i = ni, j = 0 and j = nj, in that order.
     fn from_grid(
         nodes: Vec<[f64; 3]>,
-        grid: &[[usize; 4]],
-        parity: &[bool],
+        (ni, nj): (usize, usize),
+        edges: [&str; 4],
         kind: CellKind,
-        edges: BTreeMap<String, Vec<usize>>,
         element_size: f64,
     ) -> Mesh {
-        let mut triangles = Vec::with_capacity(2 * grid.len());
-        let mut triangle_cell = Vec::with_capacity(2 * grid.len());
+        let id = |i: usize, j: usize| j * (ni + 1) + i;
+        let node_sets = NamedSets::from([
+            (edges[0].into(), (0..=nj).map(|j| id(0, j)).collect()),
+            (edges[1].into(), (0..=nj).map(|j| id(ni, j)).collect()),
+            (edges[2].into(), (0..=ni).map(|i| id(i, 0)).collect()),
+            (edges[3].into(), (0..=ni).map(|i| id(i, nj)).collect()),
+        ]);
+        let n_grid = ni * nj;
+        let mut triangles = Vec::with_capacity(2 * n_grid);
+        let mut triangle_cell = Vec::with_capacity(2 * n_grid);
         let mut cells = Vec::new();
-        for (&[a, b, c, d], &even) in grid.iter().zip(parity) {
+        let grid = (0..nj).flat_map(|j| (0..ni).map(move |i| (i, j)));
+        for (i, j) in grid {
+            let [a, b, c, d] = [id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)];
+            let even = (i + j) % 2 == 0;
             let pair = if even {
                 [[a, b, c], [a, c, d]]
             } else {
@@ -152,9 +173,96 @@ impl Mesh {
             triangles,
             triangle_cell,
             cells,
-            edges,
+            node_sets,
+            element_sets: NamedSets::new(),
             element_size,
         }
+    }
+
+    /// A mesh from its parts (an imported mesh): node positions, triangles, the cell owning
+    /// each triangle, the cells' node lists (polygons, for output) and named node and element
+    /// sets. Every index must be in range and every cell must own a triangle; the element
+    /// size is the longest cell side.
+    pub fn new(
+        nodes: Vec<[f64; 3]>,
+        triangles: Vec<[usize; 3]>,
+        triangle_cell: Vec<usize>,
+        cells: Vec<Vec<usize>>,
+        node_sets: NamedSets,
+        element_sets: NamedSets,
+    ) -> Result<Mesh, MeshError> {
+        if triangles.is_empty() {
+            return Err(MeshError::NoTriangles);
+        }
+        if triangle_cell.len() != triangles.len() {
+            return Err(MeshError::OwnerCount {
+                triangles: triangles.len(),
+                owners: triangle_cell.len(),
+            });
+        }
+        let node_in_range = |what: &dyn Fn() -> String, node: usize| {
+            if node < nodes.len() {
+                Ok(())
+            } else {
+                Err(MeshError::NodeOutOfRange {
+                    what: what(),
+                    node,
+                    count: nodes.len(),
+                })
+            }
+        };
+        let cell_in_range = |what: &dyn Fn() -> String, cell: usize| {
+            if cell < cells.len() {
+                Ok(())
+            } else {
+                Err(MeshError::CellOutOfRange {
+                    what: what(),
+                    cell,
+                    count: cells.len(),
+                })
+            }
+        };
+        let mut owns = vec![false; cells.len()];
+        for (t, (tri, &cell)) in triangles.iter().zip(&triangle_cell).enumerate() {
+            for &n in tri {
+                node_in_range(&|| format!("triangle {t}"), n)?;
+            }
+            cell_in_range(&|| format!("triangle {t}"), cell)?;
+            owns[cell] = true;
+        }
+        for (c, cell) in cells.iter().enumerate() {
+            for &n in cell {
+                node_in_range(&|| format!("cell {c}"), n)?;
+            }
+        }
+        if let Some(cell) = owns.iter().position(|o| !o) {
+            return Err(MeshError::EmptyCell { cell });
+        }
+        for (name, set) in &node_sets {
+            for &n in set {
+                node_in_range(&|| format!("node set '{name}'"), n)?;
+            }
+        }
+        for (name, set) in &element_sets {
+            for &c in set {
+                cell_in_range(&|| format!("element set '{name}'"), c)?;
+            }
+        }
+        let element_size = cells
+            .iter()
+            .flat_map(|cell| {
+                (0..cell.len()).map(|k| dist(&nodes[cell[k]], &nodes[cell[(k + 1) % cell.len()]]))
+            })
+            .fold(0.0, f64::max);
+        Ok(Mesh {
+            nodes,
+            triangles,
+            triangle_cell,
+            cells,
+            node_sets,
+            element_sets,
+            element_size,
+        })
     }
 
     pub fn n_nodes(&self) -> usize {
@@ -219,10 +327,10 @@ impl Mesh {
             .collect()
     }
 
-    /// Nearest node to `point`, among all nodes or among the nodes of `edge`.
-    pub fn nearest_node(&self, point: [f64; 3], edge: Option<&str>) -> Option<ProbeNode> {
-        let candidates: Box<dyn Iterator<Item = usize>> = match edge {
-            Some(e) => Box::new(self.edges.get(e)?.iter().copied()),
+    /// Nearest node to `point`, among all nodes or among the nodes of the node set `set`.
+    pub fn nearest_node(&self, point: [f64; 3], set: Option<&str>) -> Option<ProbeNode> {
+        let candidates: Box<dyn Iterator<Item = usize>> = match set {
+            Some(s) => Box::new(self.node_sets.get(s)?.iter().copied()),
             None => Box::new(0..self.nodes.len()),
         };
         candidates
@@ -231,13 +339,6 @@ impl Mesh {
                 distance: dist(&self.nodes[n], &point),
             })
             .min_by(|a, b| a.distance.total_cmp(&b.distance))
-    }
-
-    /// Nodes within `tol` of a point (for node supports).
-    pub fn nodes_near(&self, point: [f64; 3], tol: f64) -> Vec<usize> {
-        (0..self.nodes.len())
-            .filter(|&n| dist(&self.nodes[n], &point) <= tol)
-            .collect()
     }
 }
 
@@ -274,7 +375,7 @@ mod tests {
         assert_eq!(q.triangles.len(), 24);
         let c = q.cell_centroids();
         assert!((c[0][0] - 0.5).abs() < 1e-14 && (c[0][1] - 0.5).abs() < 1e-14);
-        assert_eq!(m.edges["x_max"], vec![6, 13, 20]);
+        assert_eq!(m.node_sets["x_max"], vec![6, 13, 20]);
         assert_eq!(m.boundary_edges().len(), 16);
         // counter-clockwise: positive signed area
         for t in &m.triangles {
@@ -287,8 +388,8 @@ mod tests {
     #[test]
     fn slit_annulus_has_coincident_distinct_edges() {
         let m = Mesh::annulus(6.0, 10.0, 360.0, 2, 8, CellKind::Tri);
-        let a = &m.edges["theta_min"];
-        let b = &m.edges["theta_max"];
+        let a = &m.node_sets["theta_min"];
+        let b = &m.node_sets["theta_max"];
         for (&i, &j) in a.iter().zip(b) {
             assert_ne!(i, j);
             assert!(dist(&m.nodes[i], &m.nodes[j]) < 1e-12);
@@ -299,5 +400,71 @@ mod tests {
         // polygonal approximation of the annulus area π(Ro² - Ri²), 8 sides
         let exact = 0.5 * 8.0 * (std::f64::consts::PI / 4.0).sin() * (100.0 - 36.0);
         assert!((area - exact).abs() < 1e-10);
+    }
+
+    #[test]
+    fn mesh_from_parts_with_sets() {
+        // a unit square as one quad cell of two triangles, and a triangle cell beside it
+        let nodes = vec![
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [2.0, 0.0, 0.0],
+        ];
+        let triangles = vec![[0, 1, 2], [0, 2, 3], [1, 4, 2]];
+        let cells = vec![vec![0, 1, 2, 3], vec![1, 4, 2]];
+        let node_sets = NamedSets::from([("left".to_string(), vec![0, 3])]);
+        let element_sets = NamedSets::from([("wing".to_string(), vec![1])]);
+        let parts = |owners: Vec<usize>, sets: NamedSets| {
+            Mesh::new(
+                nodes.clone(),
+                triangles.clone(),
+                owners,
+                cells.clone(),
+                node_sets.clone(),
+                sets,
+            )
+        };
+        let m = parts(vec![0, 0, 1], element_sets.clone()).unwrap();
+        assert_eq!(m.n_cells(), 2);
+        assert_eq!(m.node_sets["left"], vec![0, 3]);
+        assert_eq!(m.element_sets["wing"], vec![1]);
+        assert!((m.element_size - 2f64.sqrt()).abs() < 1e-15);
+        assert!((m.cell_areas()[0] - 1.0).abs() < 1e-15);
+        assert_eq!(
+            m.nearest_node([0.1, 0.9, 0.0], Some("left")).unwrap().node,
+            3
+        );
+        assert_eq!(
+            parts(vec![0, 0], element_sets.clone()).unwrap_err(),
+            MeshError::OwnerCount {
+                triangles: 3,
+                owners: 2
+            }
+        );
+        assert_eq!(
+            parts(vec![0, 0, 0], element_sets.clone()).unwrap_err(),
+            MeshError::EmptyCell { cell: 1 }
+        );
+        let bad_set = NamedSets::from([("wing".to_string(), vec![2])]);
+        let err = parts(vec![0, 0, 1], bad_set).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "element set 'wing' refers to cell 2, but the mesh has 2 cells"
+        );
+        let err = Mesh::new(
+            nodes.clone(),
+            vec![[0, 1, 5]],
+            vec![0],
+            vec![vec![0, 1, 2]],
+            NamedSets::new(),
+            NamedSets::new(),
+        )
+        .unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "triangle 0 refers to node 5, but the mesh has 5 nodes"
+        );
     }
 }

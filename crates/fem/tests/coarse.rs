@@ -115,7 +115,7 @@ fn pinch_strip(nx: usize, ny: usize, strain: f64) -> (ShellModel, Vec<f64>) {
     } else {
         let mesh = Mesh::rectangle(60.0, 10.0, nx, ny, CellKind::Tri);
         let clamp = Support {
-            nodes: mesh.edges["x_min"].clone(),
+            nodes: mesh.node_sets["x_min"].clone(),
             kind: SupportKind::Clamped,
         };
         model(mesh, strain, &[clamp])
@@ -198,7 +198,7 @@ fn a_coarse_start_on_a_curved_mesh_reaches_the_load_stepped_equilibrium() {
     let annulus = |nr, nt| {
         let mesh = Mesh::annulus(6.0, 10.0, 90.0, nr, nt, CellKind::Tri);
         let clamp = Support {
-            nodes: mesh.edges["theta_min"].clone(),
+            nodes: mesh.node_sets["theta_min"].clone(),
             kind: SupportKind::Clamped,
         };
         model(mesh, -0.1, &[clamp])
@@ -232,8 +232,8 @@ fn prolongation_keeps_the_two_sides_of_a_closed_annulus_apart() {
     let ring = |nr, nt| {
         let mut mesh = Mesh::annulus(6.0, 10.0, 360.0, nr, nt, CellKind::Tri);
         let (lo, hi) = (
-            mesh.edges["theta_min"].clone(),
-            mesh.edges["theta_max"].clone(),
+            mesh.node_sets["theta_min"].clone(),
+            mesh.node_sets["theta_max"].clone(),
         );
         for (a, b) in lo.iter().zip(&hi) {
             mesh.nodes[*b] = mesh.nodes[*a];
@@ -243,18 +243,18 @@ fn prolongation_keeps_the_two_sides_of_a_closed_annulus_apart() {
     let (fine, coarse) = (ring(4, 32), ring(2, 16));
     let cs = start(&fine, coarse.clone());
     let mut state = ShellState::reference(&coarse.mesh);
-    for &n in &coarse.mesh.edges["theta_max"] {
+    for &n in &coarse.mesh.node_sets["theta_max"] {
         state.positions[n][2] = 1.0;
     }
     let s = cs.prolongate(&fine, &state);
-    for &n in &fine.mesh.edges["theta_max"] {
+    for &n in &fine.mesh.node_sets["theta_max"] {
         assert!(
             (s.positions[n][2] - 1.0).abs() < 1e-12,
             "node {n}: {}",
             s.positions[n]
         );
     }
-    for &n in &fine.mesh.edges["theta_min"] {
+    for &n in &fine.mesh.node_sets["theta_min"] {
         assert!(
             s.positions[n][2].abs() < 1e-12,
             "node {n}: {}",

@@ -16,7 +16,7 @@ const H: f64 = 1.0;
 fn strip(nx: usize, ny: usize, actuation: Actuation) -> ShellModel {
     let mesh = Mesh::rectangle(L, W, nx, ny, CellKind::Tri);
     let clamp = Support {
-        nodes: mesh.edges["x_min"].clone(),
+        nodes: mesh.node_sets["x_min"].clone(),
         kind: SupportKind::Clamped,
     };
     ShellModel::new(
@@ -90,7 +90,7 @@ fn tip_error(model: &ShellModel, state: &ShellState, a: f64, b: f64, act: &Actua
     let kappa = act.strip_curvature(H);
     let eps0 = act.strip_mean_strain(H);
     let mut worst: f64 = 0.0;
-    for &n in &model.mesh.edges["x_max"] {
+    for &n in &model.mesh.node_sets["x_max"] {
         let y = model.mesh.nodes[n][1];
         let exact = exact_point(L, a, b, kappa, eps0) + Vector3::new(0.0, y, 0.0);
         worst = worst.max((state.positions[n] - exact).norm() / L);

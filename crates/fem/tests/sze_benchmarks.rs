@@ -26,7 +26,7 @@ fn strip_model(
 ) -> ShellModel {
     let mesh = Mesh::rectangle(len, 1.0, nx, 1, CellKind::Tri);
     let clamp = Support {
-        nodes: mesh.edges["x_min"].clone(),
+        nodes: mesh.node_sets["x_min"].clone(),
         kind: SupportKind::Clamped,
     };
     let mut loads = load(&mesh);
@@ -80,7 +80,7 @@ fn solve(model: &ShellModel, steps: usize) -> ShellState {
 
 /// Mean tip displacement over the x_max edge nodes.
 fn tip(model: &ShellModel, s: &ShellState) -> Vector3<f64> {
-    let e = &model.mesh.edges["x_max"];
+    let e = &model.mesh.node_sets["x_max"];
     e.iter()
         .map(|&n| s.displacement(&model.mesh, n))
         .sum::<Vector3<f64>>()
@@ -138,7 +138,7 @@ fn cantilever_under_end_shear() {
             &|m| {
                 edge_loads(
                     m,
-                    &m.edges["x_max"],
+                    &m.node_sets["x_max"],
                     Vector3::new(0.0, 0.0, 4.0),
                     Vector3::zeros(),
                 )
@@ -173,7 +173,7 @@ fn end_moment_rolls_strip_into_circle() {
             &|m| {
                 edge_loads(
                     m,
-                    &m.edges["x_max"],
+                    &m.node_sets["x_max"],
                     Vector3::zeros(),
                     Vector3::new(0.0, -m_full, 0.0),
                 )
@@ -202,12 +202,12 @@ fn end_moment_rolls_strip_into_circle() {
 fn slit_annular_plate_under_lifting_line_force() {
     let mesh = Mesh::annulus(6.0, 10.0, 360.0, 10, 80, CellKind::Tri);
     let clamp = Support {
-        nodes: mesh.edges["theta_min"].clone(),
+        nodes: mesh.node_sets["theta_min"].clone(),
         kind: SupportKind::Clamped,
     };
     let loads = edge_loads(
         &mesh,
-        &mesh.edges["theta_max"],
+        &mesh.node_sets["theta_max"],
         Vector3::new(0.0, 0.0, 3.2),
         Vector3::zeros(),
     );
@@ -225,7 +225,7 @@ fn slit_annular_plate_under_lifting_line_force() {
     )
     .unwrap();
     let s = solve(&model, 20);
-    let e = &model.mesh.edges["theta_max"];
+    let e = &model.mesh.node_sets["theta_max"];
     let wa = s.displacement(&model.mesh, e[0])[2];
     let wb = s.displacement(&model.mesh, *e.last().unwrap())[2];
     eprintln!("slit annulus: w_A = {wa:.4} (ref 13.891), w_B = {wb:.4} (ref 17.528)");

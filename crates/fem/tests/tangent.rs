@@ -20,7 +20,7 @@ fn plate(nx: usize, ny: usize, clamped: bool) -> ShellModel {
     let mesh = Mesh::rectangle(10.0, 3.0, nx, ny, CellKind::Tri);
     let supports: Vec<Support> = if clamped {
         vec![Support {
-            nodes: mesh.edges["x_min"].clone(),
+            nodes: mesh.node_sets["x_min"].clone(),
             kind: SupportKind::Clamped,
         }]
     } else {
@@ -274,7 +274,7 @@ fn rigid_motion_restraint_check() {
         .unwrap()
         .restrains_rigid_motion()
     };
-    let edge = mesh.edges["x_min"].clone();
+    let edge = mesh.node_sets["x_min"].clone();
     assert!(mk(vec![Support {
         nodes: edge.clone(),
         kind: SupportKind::Clamped

@@ -18,7 +18,7 @@ pub fn clamped_strip(
 ) -> ShellModel {
     let mesh = Mesh::rectangle(length, width, nx, ny, CellKind::Tri);
     let clamp = Support {
-        nodes: mesh.edges["x_min"].clone(),
+        nodes: mesh.node_sets["x_min"].clone(),
         kind: SupportKind::Clamped,
     };
     shell(
