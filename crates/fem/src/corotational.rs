@@ -3,17 +3,18 @@
 //!
 //! The element frame E = [e1 e2 e3] follows the rigid motion: origin at the centroid, e3 the
 //! normal of the current triangle, and in the plane the rotation of the polar decomposition of
-//! the in-plane deformation gradient (so that the local deformation is a pure stretch). The local deformational variables are the
-//! translations ū_i = Eᵀ(x_i - c) - x̄0_i and rotations θ̄_i = log(Eᵀ R_i E0); a linear local
-//! element gives f̄ = K̄ d̄ - s f̄* (s the actuation scale). Force and tangent follow by exact
+//! the in-plane deformation gradient (so that the local deformation is a pure stretch). The
+//! local deformational variables are the translations ū_i = Eᵀ(x_i - c) - x̄0_i and rotations
+//! θ̄_i = log(Eᵀ R_i E0); a linear local element gives f̄ = K̄ d̄ - f̄*(s), with the eigen load
+//! f̄*(s) of the actuation scale s (`crate::eigen`). Force and tangent follow by exact
 //! variation, with the projector P = Pt - S G and the inverse tangent H of each θ̄_i.
 
-use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+use nalgebra::{Matrix3, SMatrix, Vector3};
 
+use crate::eigen::EigenLoad;
+pub use crate::element::{Mat18, Vec18};
 use crate::rotation::{inverse_tangent, inverse_tangent_derivative, log_so3, spin};
 
-pub type Vec18 = SVector<f64, 18>;
-pub type Mat18 = SMatrix<f64, 18, 18>;
 type Mat3x18 = SMatrix<f64, 3, 18>;
 
 /// Side-aligned frame of a triangle: rotation E (columns e1, e2, e3) and centroid c, with
@@ -31,6 +32,18 @@ pub fn element_frame(x: &[Vector3<f64>; 3]) -> (Matrix3<f64>, Vector3<f64>) {
     )
 }
 
+/// Reference frame E0 and local reference coordinates x̄0_i = E0ᵀ(X_i - c0) (z = 0) of a
+/// triangle with reference positions `reference`.
+pub fn local_reference(reference: &[Vector3<f64>; 3]) -> (Matrix3<f64>, [Vector3<f64>; 3]) {
+    let (frame0, c0) = element_frame(reference);
+    let mut x0 = [Vector3::zeros(); 3];
+    for i in 0..3 {
+        x0[i] = frame0.transpose() * (reference[i] - c0);
+        x0[i][2] = 0.0;
+    }
+    (frame0, x0)
+}
+
 /// A corotational shell triangle: its reference data and its local linear response.
 #[derive(Debug, Clone)]
 pub struct CorotationalTriangle {
@@ -41,10 +54,8 @@ pub struct CorotationalTriangle {
     pub x0: [Vector3<f64>; 3],
     /// Local linear stiffness K̄ (local DOF order per node: u, v, w, θx, θy, θz).
     pub stiffness: Mat18,
-    /// Local equivalent nodal eigen force f̄* at unit actuation.
-    pub eigen_force: Vec18,
-    /// Energy constant ∫ ½ ε*·Cε* dV at unit actuation.
-    pub eigen_energy: f64,
+    /// Local eigen load f̄*(s) and energy constant U*(s) of the element's strain source.
+    pub eigen: EigenLoad,
     /// Reference shape-function gradients (N_j,X, N_j,Y) in the reference local axes.
     pub ref_grad: [[f64; 2]; 3],
 }
@@ -67,20 +78,15 @@ struct Kinematics {
 }
 
 impl CorotationalTriangle {
-    /// Build from reference positions and the local linear element's data.
+    /// Build from reference positions and the local linear element's data (in the local
+    /// axes of [`local_reference`]).
     pub fn new(
         nodes: [usize; 3],
         reference: &[Vector3<f64>; 3],
         stiffness: Mat18,
-        eigen_force: Vec18,
-        eigen_energy: f64,
+        eigen: EigenLoad,
     ) -> Self {
-        let (frame0, c0) = element_frame(reference);
-        let mut x0 = [Vector3::zeros(); 3];
-        for i in 0..3 {
-            x0[i] = frame0.transpose() * (reference[i] - c0);
-            x0[i][2] = 0.0;
-        }
+        let (frame0, x0) = local_reference(reference);
         let (b, c, two_a) = shape_gradients(&x0);
         let ref_grad = [
             [b[0] / two_a, c[0] / two_a],
@@ -92,19 +98,9 @@ impl CorotationalTriangle {
             frame0,
             x0,
             stiffness,
-            eigen_force,
-            eigen_energy,
+            eigen,
             ref_grad,
         }
-    }
-
-    /// Local reference coordinates (x̄0_i), for building the local element.
-    pub fn local_reference_xy(&self) -> [[f64; 2]; 3] {
-        [
-            [self.x0[0][0], self.x0[0][1]],
-            [self.x0[1][0], self.x0[1][1]],
-            [self.x0[2][0], self.x0[2][1]],
-        ]
     }
 
     /// Current corotational frame: e3 the normal; in the plane, the provisional side frame
@@ -157,11 +153,12 @@ impl CorotationalTriangle {
         }
     }
 
-    /// Energy Π = ½ d̄ᵀK̄d̄ - s d̄ᵀf̄* + s² U*, force f = Tᵀ Pᵀ Hᵀ f̄ and, if asked, the
-    /// consistent tangent K = Tᵀ [Pᵀ Hᵀ K̄ H P + Pᵀ L H P - F_nm G - Gᵀ F_nᵀ P - M_G P] T.
+    /// Energy Π = ½ d̄ᵀK̄d̄ - d̄ᵀf̄*(s) + U*(s) (for a linear source ½ d̄ᵀK̄d̄ - s d̄ᵀf̄* + s² U*),
+    /// force f = Tᵀ Pᵀ Hᵀ f̄ and, if asked, the consistent tangent
+    /// K = Tᵀ [Pᵀ Hᵀ K̄ H P + Pᵀ L H P - F_nm G - Gᵀ F_nᵀ P - M_G P] T.
     ///
     /// `x`: current node positions, `r`: nodal rotation tensors (from the reference),
-    /// `s`: actuation scale (load factor × illumination level).
+    /// `s`: actuation scale (load factor × the element's field value).
     pub fn response(
         &self,
         x: &[Vector3<f64>; 3],
@@ -171,22 +168,8 @@ impl CorotationalTriangle {
     ) -> ElementResponse {
         let k = self.kinematics(x, r);
         let kd = self.stiffness * k.d;
-        let fbar = kd - self.eigen_force * s;
-        let energy =
-            0.5 * k.d.dot(&kd) - s * k.d.dot(&self.eigen_force) + s * s * self.eigen_energy;
-        // f' = Hᵀ f̄
-        let mut fp = fbar;
-        for i in 0..3 {
-            let m = k.h[i].transpose() * fbar.fixed_rows::<3>(6 * i + 3);
-            fp.fixed_rows_mut::<3>(6 * i + 3).copy_from(&m);
-        }
-        let fe = project_transpose(&k.xbar, &k.g, &fp);
-        let mut force = Vec18::zeros();
-        for b in 0..6 {
-            force
-                .fixed_rows_mut::<3>(3 * b)
-                .copy_from(&(k.frame * fe.fixed_rows::<3>(3 * b)));
-        }
+        let (fbar, energy) = self.eigen.local_response(&k.d, &kd, s);
+        let GlobalForce { fp, fe, force } = global_force(&k, &fbar);
         if !want_tangent {
             return ElementResponse {
                 energy,
@@ -248,28 +231,44 @@ impl CorotationalTriangle {
         }
     }
 
-    /// Derivative of the element's internal force with respect to the actuation scale s:
-    /// ∂f/∂s = -Tᵀ Pᵀ Hᵀ f̄* (global components).
-    pub fn actuation_derivative(&self, x: &[Vector3<f64>; 3], r: &[Matrix3<f64>; 3]) -> Vec18 {
+    /// Derivative of the element's internal force with respect to the actuation scale at
+    /// `s`: ∂f/∂s = -Tᵀ Pᵀ Hᵀ ∂f̄*/∂s (global components).
+    pub fn actuation_derivative(
+        &self,
+        x: &[Vector3<f64>; 3],
+        r: &[Matrix3<f64>; 3],
+        s: f64,
+    ) -> Vec18 {
         let k = self.kinematics(x, r);
-        let mut fp = -self.eigen_force;
-        for i in 0..3 {
-            let m = k.h[i].transpose() * fp.fixed_rows::<3>(6 * i + 3);
-            fp.fixed_rows_mut::<3>(6 * i + 3).copy_from(&m);
-        }
-        let fe = project_transpose(&k.xbar, &k.g, &fp);
-        let mut out = Vec18::zeros();
-        for b in 0..6 {
-            out.fixed_rows_mut::<3>(3 * b)
-                .copy_from(&(k.frame * fe.fixed_rows::<3>(3 * b)));
-        }
-        out
+        global_force(&k, &-self.eigen.force_derivative(s)).force
     }
+}
 
-    /// Local deformational displacements d̄ (for strains and output).
-    pub fn local_deformation(&self, x: &[Vector3<f64>; 3], r: &[Matrix3<f64>; 3]) -> Vec18 {
-        self.kinematics(x, r).d
+/// The stages of the force transformation f = Tᵀ Pᵀ Hᵀ f̄ of a local force f̄.
+struct GlobalForce {
+    /// f′ = Hᵀ f̄ (the rotation blocks mapped by the inverse tangents).
+    fp: Vec18,
+    /// f_e = Pᵀ f′ (local components).
+    fe: Vec18,
+    /// f = Tᵀ f_e (global components).
+    force: Vec18,
+}
+
+/// f = Tᵀ Pᵀ Hᵀ f̄ (docs/theory.md §4), keeping f′ = Hᵀ f̄ and f_e = Pᵀ f′ for the tangent.
+fn global_force(k: &Kinematics, fbar: &Vec18) -> GlobalForce {
+    let mut fp = *fbar;
+    for i in 0..3 {
+        let m = k.h[i].transpose() * fbar.fixed_rows::<3>(6 * i + 3);
+        fp.fixed_rows_mut::<3>(6 * i + 3).copy_from(&m);
     }
+    let fe = project_transpose(&k.xbar, &k.g, &fp);
+    let mut force = Vec18::zeros();
+    for b in 0..6 {
+        force
+            .fixed_rows_mut::<3>(3 * b)
+            .copy_from(&(k.frame * fe.fixed_rows::<3>(3 * b)));
+    }
+    GlobalForce { fp, fe, force }
 }
 
 /// Spin fitter G = ∂ω̄/∂ū (3×18, local): the frame spin caused by local nodal translations.
@@ -410,146 +409,4 @@ fn project_transpose(xb: &[Vector3<f64>; 3], g: &Mat3x18, f: &Vec18) -> Vec18 {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::rotation::exp_so3;
-    use rand::{Rng, SeedableRng};
-
-    /// A synthetic local element: random symmetric K̄ and f̄* orthogonal to the six rigid
-    /// modes of the reference triangle, so that only the corotational algebra is tested.
-    fn synthetic(x0w: [Vector3<f64>; 3], rng: &mut impl Rng) -> CorotationalTriangle {
-        let (frame0, c0) = element_frame(&x0w);
-        let mut x0 = [Vector3::zeros(); 3];
-        for i in 0..3 {
-            x0[i] = frame0.transpose() * (x0w[i] - c0);
-            x0[i][2] = 0.0;
-        }
-        let mut v = SMatrix::<f64, 18, 6>::zeros();
-        for i in 0..3 {
-            for q in 0..3 {
-                v[(6 * i + q, q)] = 1.0;
-            }
-            // rotations: translation x̄_i × ... : δu = ω × x̄_i, δθ = ω
-            for q in 0..3 {
-                let mut w = Vector3::zeros();
-                w[q] = 1.0;
-                let du = w.cross(&x0[i]);
-                for p in 0..3 {
-                    v[(6 * i + p, 3 + q)] = du[p];
-                    v[(6 * i + 3 + p, 3 + q)] = w[p];
-                }
-            }
-        }
-        let q = Mat18::identity() - v * (v.transpose() * v).try_inverse().unwrap() * v.transpose();
-        let a = Mat18::from_fn(|_, _| rng.random_range(-1.0..1.0));
-        let stiffness = q * (a * a.transpose() + Mat18::identity() * 2.0) * q;
-        let eigen_force = q * Vec18::from_fn(|_, _| rng.random_range(-1.0..1.0));
-        CorotationalTriangle::new([0, 1, 2], &x0w, stiffness, eigen_force, 0.7)
-    }
-
-    #[allow(clippy::type_complexity)]
-    fn deformed_state(
-        rng: &mut impl Rng,
-    ) -> ([Vector3<f64>; 3], [Vector3<f64>; 3], [Matrix3<f64>; 3]) {
-        let x0 = [
-            Vector3::new(0.1, -0.2, 0.05),
-            Vector3::new(1.3, 0.1, -0.1),
-            Vector3::new(0.4, 0.9, 0.2),
-        ];
-        // large rigid rotation + translation + moderate deformation
-        let big = exp_so3(&Vector3::new(0.9, -1.7, 2.3));
-        let t = Vector3::new(3.0, -1.0, 2.0);
-        let mut x = [Vector3::zeros(); 3];
-        let mut r = [Matrix3::identity(); 3];
-        for i in 0..3 {
-            let pert = Vector3::from_fn(|_, _| rng.random_range(-0.08..0.08));
-            x[i] = big * (x0[i] + pert) + t;
-            let rot = Vector3::from_fn(|_, _| rng.random_range(-0.3..0.3));
-            r[i] = big * exp_so3(&rot);
-        }
-        (x0, x, r)
-    }
-
-    #[test]
-    fn projector_transpose_product_matches_the_matrix() {
-        let mut rng = rand::rngs::StdRng::seed_from_u64(11);
-        let (x0, x, r) = deformed_state(&mut rng);
-        let el = synthetic(x0, &mut rng);
-        let k = el.kinematics(&x, &r);
-        let f = Vec18::from_fn(|_, _| rng.random_range(-1.0..1.0));
-        let by_matrix = projector(&k.xbar, &k.g).transpose() * f;
-        let direct = project_transpose(&k.xbar, &k.g, &f);
-        assert!(
-            (by_matrix - direct).norm() <= 1e-14 * by_matrix.norm(),
-            "{:e}",
-            (by_matrix - direct).norm()
-        );
-    }
-
-    #[test]
-    fn objectivity_under_rigid_motion() {
-        let mut rng = rand::rngs::StdRng::seed_from_u64(7);
-        let (x0, x, r) = deformed_state(&mut rng);
-        let el = synthetic(x0, &mut rng);
-        let base = el.response(&x, &r, 0.8, true);
-        for (axis, angle) in [
-            (Vector3::new(0.3, 0.5, -0.2), 1.1),
-            (Vector3::new(0.0, 0.0, 1.0), std::f64::consts::PI),
-            (Vector3::new(1.0, 1.0, 0.0), std::f64::consts::PI),
-        ] {
-            let q = exp_so3(&(axis.normalize() * angle));
-            let t = Vector3::new(-5.0, 2.0, 7.0);
-            let x2 = [q * x[0] + t, q * x[1] + t, q * x[2] + t];
-            let r2 = [q * r[0], q * r[1], q * r[2]];
-            let moved = el.response(&x2, &r2, 0.8, true);
-            assert!(
-                (moved.energy - base.energy).abs() <= 1e-10 * base.energy.abs(),
-                "energy {} vs {}",
-                moved.energy,
-                base.energy
-            );
-            let mut rotated = Vec18::zeros();
-            for b in 0..6 {
-                rotated
-                    .fixed_rows_mut::<3>(3 * b)
-                    .copy_from(&(q * base.force.fixed_rows::<3>(3 * b)));
-            }
-            assert!((moved.force - rotated).norm() <= 1e-10 * base.force.norm());
-        }
-    }
-
-    #[test]
-    fn force_is_energy_gradient_and_tangent_matches_finite_differences() {
-        let mut rng = rand::rngs::StdRng::seed_from_u64(11);
-        let (x0, x, r) = deformed_state(&mut rng);
-        let el = synthetic(x0, &mut rng);
-        let s = 0.6;
-        let base = el.response(&x, &r, s, true);
-        let k = base.tangent.unwrap();
-        let h = 1e-6;
-        let mut fd = Mat18::zeros();
-        let mut grad = Vec18::zeros();
-        for col in 0..18 {
-            let (node, comp) = (col / 6, col % 6);
-            let perturbed = |e: f64| {
-                let mut xp = x;
-                let mut rp = r;
-                if comp < 3 {
-                    xp[node][comp] += e;
-                } else {
-                    let mut w = Vector3::zeros();
-                    w[comp - 3] = e;
-                    rp[node] = exp_so3(&w) * r[node];
-                }
-                el.response(&xp, &rp, s, false)
-            };
-            let (p, m) = (perturbed(h), perturbed(-h));
-            fd.set_column(col, &((p.force - m.force) / (2.0 * h)));
-            grad[col] = (p.energy - m.energy) / (2.0 * h);
-        }
-        let rel = (grad - base.force).norm() / base.force.norm();
-        assert!(rel < 1e-8, "force vs energy gradient: {rel:e}");
-        let rel = (fd - k).norm() / k.norm();
-        assert!(rel < 1e-7, "tangent vs FD: {rel:e}");
-    }
-}
+mod tests;

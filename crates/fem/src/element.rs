@@ -18,7 +18,7 @@
 //!   kinematics `β = −∇w`, hence `κxx = −w,xx`.
 //! * Energy `U = ∫ [½ eᵀA e + ½ κᵀD κ − eᵀN* − κᵀM*] dA + U_drill`, i.e. for
 //!   the element `U(d) = ½ dᵀK d − dᵀf*` with
-//!   `f* = membrane_eigen · N* + bending_eigen · M*` for constant `N*, M*`.
+//!   `f* = ∫B_mᵀ dA · N* + ∫B_bᵀ dA · M*` for constant `N*, M*` ([`EigenOperators`]).
 //! * Membrane and bending are uncoupled (no `B` coupling matrix; homogeneous
 //!   or symmetric section).
 //!
@@ -37,6 +37,8 @@ use std::fmt;
 
 /// 18×18 element matrix (3 nodes × 6 DOFs).
 pub type Mat18 = SMatrix<f64, 18, 18>;
+/// Element vector of the 18 DOFs.
+pub type Vec18 = SVector<f64, 18>;
 
 type Row18 = SMatrix<f64, 1, 18>;
 /// Linear map from the 18 element DOFs to a vector field (2 components) at
@@ -127,15 +129,29 @@ impl fmt::Display for ElementError {
 
 impl std::error::Error for ElementError {}
 
+/// The eigen-load operators of a local element: `membrane = ∫ B_mᵀ dA` and
+/// `bending = ∫ B_bᵀ dA` (18×3 each), the equivalent nodal loads of unit constant eigen
+/// resultants.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EigenOperators {
+    pub membrane: SMatrix<f64, 18, 3>,
+    pub bending: SMatrix<f64, 18, 3>,
+}
+
+impl EigenOperators {
+    /// Equivalent nodal load of constant eigen resultants: `f* = membrane · N* + bending · M*`.
+    pub fn force(&self, membrane: &Vector3<f64>, bending: &Vector3<f64>) -> Vec18 {
+        self.membrane * membrane + self.bending * bending
+    }
+}
+
 /// Local linear flat shell triangle in its own plane (local z = 0).
 #[derive(Debug, Clone)]
 pub struct LocalShellTriangle {
     /// 18x18 symmetric stiffness, local DOF order per node i=0..3: [u, v, w, θx, θy, θz]
     pub stiffness: Mat18,
-    /// equivalent nodal load of a unit eigen-membrane-resultant: f* = membrane_eigen * N* + bending_eigen * M*
-    pub membrane_eigen: SMatrix<f64, 18, 3>,
-    /// equivalent nodal load of a unit eigen-moment resultant (see `membrane_eigen`).
-    pub bending_eigen: SMatrix<f64, 18, 3>,
+    /// Equivalent nodal loads of constant eigen resultants N*, M*.
+    pub eigen: EigenOperators,
     /// Triangle area (> 0).
     pub area: f64,
     /// Cartesian gradients of the area coordinates, `grad_l[i] = [L_i,x, L_i,y]`.
@@ -181,8 +197,8 @@ impl LocalShellTriangle {
     ///   Brezzi (1989), which removes Allman's zero-energy mode (equal θz,
     ///   zero displacement) and keeps every rigid motion energy-free.
     ///
-    /// Eigen-load operators (constant `N*`, `M*`): `membrane_eigen = ∫ B_mᵀ dA`,
-    /// `bending_eigen = ∫ B_bᵀ dA`.
+    /// Eigen-load operators (constant `N*`, `M*`, see [`EigenOperators`]):
+    /// `∫ B_mᵀ dA` and `∫ B_bᵀ dA`.
     ///
     /// Only the symmetric parts of `a_mem`, `d_bend` enter (the energy
     /// `½ eᵀA e` does not see the skew part).
@@ -235,8 +251,10 @@ impl LocalShellTriangle {
 
         Ok(Self {
             stiffness,
-            membrane_eigen,
-            bending_eigen,
+            eigen: EigenOperators {
+                membrane: membrane_eigen,
+                bending: bending_eigen,
+            },
             area,
             grad_l,
             membrane_map,
@@ -248,13 +266,13 @@ impl LocalShellTriangle {
     /// membrane strain e (3) and curvature k (3) at the centroid for local displacements d (18)
     /// (for output/post-processing): `e = B_m(⅓,⅓,⅓) d`, `κ = B_b(⅓,⅓,⅓) d`.
     /// Both fields are linear, so these are also the element averages.
-    pub fn strains(&self, d: &SVector<f64, 18>) -> (Vector3<f64>, Vector3<f64>) {
+    pub fn strains(&self, d: &Vec18) -> (Vector3<f64>, Vector3<f64>) {
         self.strains_at([1.0 / 3.0; 3], d)
     }
 
     /// Membrane strain `e = B_m(L) d` and curvature `κ = B_b(L) d` at the
     /// point with area coordinates `bary = [L0, L1, L2]` (sum 1).
-    pub fn strains_at(&self, bary: [f64; 3], d: &SVector<f64, 18>) -> (Vector3<f64>, Vector3<f64>) {
+    pub fn strains_at(&self, bary: [f64; 3], d: &Vec18) -> (Vector3<f64>, Vector3<f64>) {
         (self.membrane_b(bary) * d, self.bending_b(bary) * d)
     }
 
@@ -270,7 +288,7 @@ impl LocalShellTriangle {
 
     /// Drilling defect `θz_h − ω` at `bary` for displacements `d` (zero for
     /// rigid motions and for linear fields with θz equal to their rotation).
-    pub fn drilling_defect_at(&self, bary: [f64; 3], d: &SVector<f64, 18>) -> f64 {
+    pub fn drilling_defect_at(&self, bary: [f64; 3], d: &Vec18) -> f64 {
         let grads = quad_gradients(&self.grad_l, bary);
         (drilling_row(&grads, bary, &self.membrane_map) * d)[(0, 0)]
     }

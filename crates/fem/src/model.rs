@@ -1,14 +1,19 @@
-//! The shell model: mesh, section, supports, loads and the corotational elements built from
-//! them; the configuration state and its update.
+//! The shell model: mesh, section law, strain source, supports, loads and the corotational
+//! elements built from them; the configuration state and its update.
+
+use std::sync::Arc;
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::corotational::{CorotationalTriangle, Mat18, Vec18};
+use crate::corotational::{local_reference, CorotationalTriangle};
+use crate::eigen::EigenLoad;
 use crate::element::LocalShellTriangle;
 use crate::error::FemError;
 use crate::mesh::Mesh;
 use crate::rotation::exp_so3;
-use crate::section::{Actuation, Material};
+use crate::section::{
+    Actuation, ElementAxes, Material, PlaneStressSection, SectionLaw, StrainSource,
+};
 
 /// Degrees of freedom per node: ux, uy, uz, θx, θy, θz (global axes).
 pub const NODE_DOFS: usize = 6;
@@ -93,12 +98,17 @@ pub fn edge_loads(
 }
 
 /// Everything that defines the structural problem, with the elements built once.
+///
+/// The section law and the strain source are shared trait objects: the elements of a
+/// nonlinear source keep them to evaluate their eigen load at each field value, and the
+/// model's signature stays the same whatever the physics.
 #[derive(Debug, Clone)]
 pub struct ShellModel {
     pub mesh: Mesh,
-    pub thickness: f64,
-    pub material: Material,
-    pub actuation: Actuation,
+    /// Stiffness of the section and resultants of a spontaneous strain.
+    pub section: Arc<dyn SectionLaw>,
+    /// The spontaneous strain of each element's field value (the light).
+    pub source: Arc<dyn StrainSource>,
     /// In-plane director angle from the x axis (radians), in the reference configuration.
     pub director: f64,
     pub elements: Vec<CorotationalTriangle>,
@@ -110,6 +120,8 @@ pub struct ShellModel {
 }
 
 impl ShellModel {
+    /// A shell of a plane-stress material (`thickness`, `material`) actuated by light
+    /// (`actuation`), with its director at `director_deg` from x.
     pub fn new(
         mesh: Mesh,
         thickness: f64,
@@ -119,16 +131,38 @@ impl ShellModel {
         supports: &[Support],
         loads: &[NodalLoad],
     ) -> Result<Self, FemError> {
+        let section = PlaneStressSection {
+            material,
+            thickness,
+        };
+        Self::with_physics(
+            mesh,
+            Arc::new(section),
+            Arc::new(actuation),
+            director_deg,
+            supports,
+            loads,
+        )
+    }
+
+    /// A shell of any section law and strain source, with its director at `director_deg`
+    /// from x: each element gets its stiffness from `section` and its eigen load from
+    /// `source`, both in the element's axes (the director projected on its plane).
+    pub fn with_physics(
+        mesh: Mesh,
+        section: Arc<dyn SectionLaw>,
+        source: Arc<dyn StrainSource>,
+        director_deg: f64,
+        supports: &[Support],
+        loads: &[NodalLoad],
+    ) -> Result<Self, FemError> {
+        let thickness = section.thickness();
         if !(thickness > 0.0 && thickness.is_finite()) {
             return Err(FemError::InvalidModel(format!(
                 "thickness must be > 0 (got {thickness})"
             )));
         }
         let director = director_deg.to_radians();
-        let c = material.plane_stress();
-        let a = c * thickness;
-        let d = c * (thickness.powi(3) / 12.0);
-        let g_h = material.shear_modulus() * thickness;
         let n_global = Vector3::new(director.cos(), director.sin(), 0.0);
         let mut elements = Vec::with_capacity(mesh.triangles.len());
         for (t, tri) in mesh.triangles.iter().enumerate() {
@@ -137,28 +171,21 @@ impl ShellModel {
                 Vector3::from(mesh.nodes[tri[1]]),
                 Vector3::from(mesh.nodes[tri[2]]),
             ];
-            let mut el = CorotationalTriangle::new(*tri, &xw, Mat18::zeros(), Vec18::zeros(), 0.0);
-            let xy = el.local_reference_xy();
-            let local =
-                LocalShellTriangle::new(xy, &a, &d, g_h).map_err(|e| FemError::BadElement {
+            let (frame0, x0) = local_reference(&xw);
+            let xy = [
+                [x0[0][0], x0[0][1]],
+                [x0[1][0], x0[1][1]],
+                [x0[2][0], x0[2][1]],
+            ];
+            let axes = ElementAxes::project(&frame0, &n_global);
+            let k = section.stiffness(&axes);
+            let local = LocalShellTriangle::new(xy, &k.membrane, &k.bending, k.drilling_shear)
+                .map_err(|e| FemError::BadElement {
                     element: t,
                     reason: e.to_string(),
                 })?;
-            // director projected on the element plane, in element axes
-            let nl = el.frame0.transpose() * n_global;
-            let norm = (nl[0] * nl[0] + nl[1] * nl[1]).sqrt();
-            let dir = if norm > 1e-12 {
-                [nl[0] / norm, nl[1] / norm]
-            } else {
-                [1.0, 0.0]
-            };
-            let res = actuation.resultants(&material, thickness, dir);
-            let eigen_force =
-                local.membrane_eigen * res.membrane + local.bending_eigen * res.bending;
-            el.stiffness = local.stiffness;
-            el.eigen_force = eigen_force;
-            el.eigen_energy = res.energy_density * local.area;
-            elements.push(el);
+            let eigen = EigenLoad::new(&local, axes, &section, &source);
+            elements.push(CorotationalTriangle::new(*tri, &xw, local.stiffness, eigen));
         }
         let n_dofs = NODE_DOFS * mesh.n_nodes();
         let mut fixed = vec![false; n_dofs];
@@ -187,9 +214,8 @@ impl ShellModel {
         }
         Ok(ShellModel {
             mesh,
-            thickness,
-            material,
-            actuation,
+            section,
+            source,
             director,
             elements,
             equation,
@@ -246,7 +272,8 @@ impl ShellModel {
         max > 0.0 && min > 1e-10 * max
     }
 
-    /// Actuation scale s of each element: load factor × illumination of its cell.
+    /// Actuation scale s of each element: load factor × the field value (illumination) of
+    /// its cell.
     pub fn element_scales(&self, illumination: &[f64], load_factor: f64) -> Vec<f64> {
         self.mesh
             .triangle_cell

@@ -6,35 +6,39 @@
 //! numbers it measured (`-- --nocapture` to see them).
 
 use lce_fem::element::*;
+use lce_fem::section::{ElementAxes, Material, PlaneStressSection, SectionLaw, SectionStiffness};
 use nalgebra::{DMatrix, DVector, Matrix3, SVector, SymmetricEigen, Vector3};
 
 // ---------------------------------------------------------------- helpers
 
 const NDOF: usize = DOFS_PER_NODE;
 
-/// Isotropic plane-stress membrane stiffness A = E h/(1−ν²)[…].
-fn iso_a(e: f64, nu: f64, h: f64) -> Matrix3<f64> {
-    let c = e * h / (1.0 - nu * nu);
-    Matrix3::new(
-        c,
-        c * nu,
-        0.0,
-        c * nu,
-        c,
-        0.0,
-        0.0,
-        0.0,
-        c * (1.0 - nu) / 2.0,
-    )
+/// The isotropic plane-stress section (docs/theory.md §2) of `lce_fem::section`.
+fn section(e: f64, nu: f64, h: f64) -> SectionStiffness {
+    let law = PlaneStressSection {
+        material: Material {
+            young: e,
+            poisson: nu,
+        },
+        thickness: h,
+    };
+    law.stiffness(&ElementAxes {
+        director: [1.0, 0.0],
+    })
 }
 
-/// Isotropic bending stiffness D = E h³/(12(1−ν²))[…].
+/// Membrane stiffness A = E h/(1−ν²)[…].
+fn iso_a(e: f64, nu: f64, h: f64) -> Matrix3<f64> {
+    section(e, nu, h).membrane
+}
+
+/// Bending stiffness D = E h³/(12(1−ν²))[…].
 fn iso_d(e: f64, nu: f64, h: f64) -> Matrix3<f64> {
-    iso_a(e, nu, h) * (h * h / 12.0)
+    section(e, nu, h).bending
 }
 
 fn g_h(e: f64, nu: f64, h: f64) -> f64 {
-    e / (2.0 * (1.0 + nu)) * h
+    section(e, nu, h).drilling_shear
 }
 
 /// Small deterministic PRNG (xorshift64*), uniform in [0, 1).
@@ -179,7 +183,7 @@ fn assemble(m: &Mesh, els: &[LocalShellTriangle]) -> DMatrix<f64> {
     k
 }
 
-/// f* = Σ_e (membrane_eigen N* + bending_eigen M*) for constant N*, M*.
+/// f* = Σ_e (∫B_mᵀ dA N* + ∫B_bᵀ dA M*) for constant N*, M*.
 fn eigen_load(
     m: &Mesh,
     els: &[LocalShellTriangle],
@@ -188,7 +192,7 @@ fn eigen_load(
 ) -> DVector<f64> {
     let mut f = DVector::zeros(m.ndof());
     for (t, e) in m.tris.iter().zip(els) {
-        let fe = e.membrane_eigen * n + e.bending_eigen * mm;
+        let fe = e.eigen.force(n, mm);
         for (r, &g) in element_dofs(t).iter().enumerate() {
             f[g] += fe[r];
         }
@@ -282,9 +286,9 @@ fn stiffness_symmetry_rigid_modes_and_rank() {
         assert!(worst_rigid < 1e-13, "rigid-mode residual {worst_rigid:e}");
         // eigen-loads do no work on rigid motions (B r = 0), as the corotational code assumes
         for r in rigid_modes(xy) {
-            let scale = r.norm() * (el.membrane_eigen.norm() + el.bending_eigen.norm());
-            let work = (el.membrane_eigen.transpose() * r).norm()
-                + (el.bending_eigen.transpose() * r).norm();
+            let scale = r.norm() * (el.eigen.membrane.norm() + el.eigen.bending.norm());
+            let work = (el.eigen.membrane.transpose() * r).norm()
+                + (el.eigen.bending.transpose() * r).norm();
             assert!(
                 work < 1e-14 * scale,
                 "eigen-load work on rigid mode {work:e}"

@@ -131,6 +131,7 @@ impl IlluminationProblem {
                 &self.model,
                 &equilibrium.state,
                 &mut self.newton.linear,
+                &level,
                 1.0,
                 &dj_du,
             )?;

@@ -1,38 +1,41 @@
-//! Shell section: plane-stress material, through-thickness actuation profiles and the
-//! eigen stress resultants N*, M* of SPEC §1 (docs/theory.md §2).
+//! Strain sources: the spontaneous strain of a per-element field value and its eigen stress
+//! resultants (docs/theory.md §2).
 
-use nalgebra::{Matrix3, Vector3};
+use std::fmt;
 
-/// Linear elastic isotropic material (plane stress).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Material {
-    pub young: f64,
-    pub poisson: f64,
-}
+use nalgebra::Vector3;
 
-impl Material {
-    /// Plane-stress constitutive matrix in Voigt form [xx, yy, xy] with engineering shear:
-    /// C = E/(1-ν²) [[1, ν, 0], [ν, 1, 0], [0, 0, (1-ν)/2]].
-    pub fn plane_stress(&self) -> Matrix3<f64> {
-        let e = self.young;
-        let nu = self.poisson;
-        let c = e / (1.0 - nu * nu);
-        Matrix3::new(
-            c,
-            c * nu,
-            0.0,
-            c * nu,
-            c,
-            0.0,
-            0.0,
-            0.0,
-            c * (1.0 - nu) / 2.0,
-        )
-    }
+use super::{EigenResultants, ElementAxes, SectionLaw};
 
-    pub fn shear_modulus(&self) -> f64 {
-        self.young / (2.0 * (1.0 + self.poisson))
-    }
+/// The source of an element's spontaneous strain: it turns the element's field value s (the
+/// illumination level times the load factor today; a temperature next) into its eigen
+/// resultants N*, M* and energy constant, in the element's local axes.
+///
+/// Implementations: [`Actuation`] (light). The element response and the adjoint
+/// sensitivity (`lce_fem::sensitivity`) reach the source only through this trait.
+pub trait StrainSource: fmt::Debug + Send + Sync {
+    /// N*(s), M*(s) and the energy constant at field value `value`, through `section`.
+    fn resultants(
+        &self,
+        section: &dyn SectionLaw,
+        axes: &ElementAxes,
+        value: f64,
+    ) -> EigenResultants;
+
+    /// Their derivatives with respect to the field value at `value`: ∂N*/∂s, ∂M*/∂s and
+    /// the derivative of the energy constant.
+    fn resultants_derivative(
+        &self,
+        section: &dyn SectionLaw,
+        axes: &ElementAxes,
+        value: f64,
+    ) -> EigenResultants;
+
+    /// Whether N* and M* are proportional to the field value and the energy constant to its
+    /// square. The elements of a linear source evaluate the resultants once at s = 1 and
+    /// scale their equivalent nodal force (`lce_fem::eigen::EigenLoad`); those of any other
+    /// source evaluate them at every s.
+    fn is_linear(&self) -> bool;
 }
 
 /// Through-thickness profile f(ζ) of the light-induced strain, ζ ∈ [-h/2, h/2], lit face at +h/2.
@@ -97,23 +100,12 @@ impl PenetrationProfile {
     }
 }
 
-/// Light-to-strain response: eps*(ζ) = I f(ζ) (ε∥ n⊗n + ε⊥ (1 - n⊗n)).
+/// Light-to-strain response: ε*(ζ) = I f(ζ) (ε∥ n⊗n + ε⊥ (1 - n⊗n)), I the field value.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Actuation {
     pub strain_parallel: f64,
     pub strain_perpendicular: f64,
     pub profile: PenetrationProfile,
-}
-
-/// Eigen stress resultants of one element at unit illumination, in the element's local axes.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct EigenResultants {
-    /// N* = ∫ C ε* dζ (Voigt)
-    pub membrane: Vector3<f64>,
-    /// M* = ∫ C ε* ζ dζ (Voigt)
-    pub bending: Vector3<f64>,
-    /// ½ ∫ ε*·C ε* dζ per unit area (energy constant)
-    pub energy_density: f64,
 }
 
 impl Actuation {
@@ -128,22 +120,11 @@ impl Actuation {
         Vector3::new(exx, eyy, 2.0 * exy)
     }
 
-    /// N* = C ε̂ F0, M* = C ε̂ F1, energy ½ ε̂·C ε̂ F2 (SPEC §1 resultants, closed form).
-    pub fn resultants(
-        &self,
-        material: &Material,
-        thickness: f64,
-        director_local: [f64; 2],
-    ) -> EigenResultants {
-        let c = material.plane_stress();
-        let e = self.strain_voigt(director_local);
-        let m = self.profile.moments(thickness);
-        let ce = c * e;
-        EigenResultants {
-            membrane: ce * m.f0,
-            bending: ce * m.f1,
-            energy_density: 0.5 * e.dot(&ce) * m.f2,
-        }
+    /// Resultants at unit illumination: those of ε̂ with the profile's moments F0, F1, F2.
+    fn unit_resultants(&self, section: &dyn SectionLaw, axes: &ElementAxes) -> EigenResultants {
+        let e = self.strain_voigt(axes.director);
+        let m = self.profile.moments(section.thickness());
+        section.eigen_resultants(axes, &e, &m)
     }
 
     /// Exact free curvature of a ν = 0 strip lit along its director with ε⊥ = 0:
@@ -158,9 +139,46 @@ impl Actuation {
     }
 }
 
+/// The light route is linear in the illumination I: N*(I) = I N*(1), M*(I) = I M*(1), and
+/// the energy constant I² U*(1).
+impl StrainSource for Actuation {
+    fn resultants(
+        &self,
+        section: &dyn SectionLaw,
+        axes: &ElementAxes,
+        value: f64,
+    ) -> EigenResultants {
+        let unit = self.unit_resultants(section, axes);
+        EigenResultants {
+            membrane: unit.membrane * value,
+            bending: unit.bending * value,
+            energy_density: unit.energy_density * (value * value),
+        }
+    }
+
+    fn resultants_derivative(
+        &self,
+        section: &dyn SectionLaw,
+        axes: &ElementAxes,
+        value: f64,
+    ) -> EigenResultants {
+        let unit = self.unit_resultants(section, axes);
+        EigenResultants {
+            membrane: unit.membrane,
+            bending: unit.bending,
+            energy_density: 2.0 * value * unit.energy_density,
+        }
+    }
+
+    fn is_linear(&self) -> bool {
+        true
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::section::{Material, PlaneStressSection};
 
     fn quad(f: impl Fn(f64) -> f64, h: f64) -> f64 {
         // composite Simpson, 20000 panels
@@ -225,5 +243,46 @@ mod tests {
         // tensor: mean -0.025 on the diagonal, off-diagonal (ε∥-ε⊥)/2 = -0.075 -> γ = -0.15
         assert!((e[0] + 0.025).abs() < 1e-15 && (e[1] + 0.025).abs() < 1e-15);
         assert!((e[2] + 0.15).abs() < 1e-15);
+    }
+
+    #[test]
+    fn light_resultants_are_linear_in_the_level() {
+        let a = Actuation {
+            strain_parallel: -0.1,
+            strain_perpendicular: 0.03,
+            profile: PenetrationProfile::Exponential {
+                penetration_depth: 0.3,
+            },
+        };
+        let section = PlaneStressSection {
+            material: Material {
+                young: 2.0,
+                poisson: 0.3,
+            },
+            thickness: 1.3,
+        };
+        let axes = ElementAxes {
+            director: [0.6, 0.8],
+        };
+        // at unit level: N* = C ε̂ F0, M* = C ε̂ F1, ½ ε̂·C ε̂ F2
+        let unit = a.resultants(&section, &axes, 1.0);
+        let e = a.strain_voigt(axes.director);
+        let m = a.profile.moments(1.3);
+        let ce = section.material.plane_stress() * e;
+        assert_eq!(unit.membrane, ce * m.f0);
+        assert_eq!(unit.bending, ce * m.f1);
+        assert_eq!(unit.energy_density, 0.5 * e.dot(&ce) * m.f2);
+        assert!(a.is_linear());
+        // the derivative matches central differences of the resultants
+        let (s, h) = (0.4, 1e-6);
+        let d = a.resultants_derivative(&section, &axes, s);
+        let (p, q) = (
+            a.resultants(&section, &axes, s + h),
+            a.resultants(&section, &axes, s - h),
+        );
+        assert!(((p.membrane - q.membrane) / (2.0 * h) - d.membrane).norm() < 1e-9);
+        assert!(((p.bending - q.bending) / (2.0 * h) - d.bending).norm() < 1e-9);
+        let de = (p.energy_density - q.energy_density) / (2.0 * h);
+        assert!((de - d.energy_density).abs() < 1e-9);
     }
 }
