@@ -38,6 +38,7 @@ use std::time::Instant;
 use lce_design::design;
 use lce_design::optimise::driver_settings;
 use lce_design::problem::problem;
+use lce_fem::linear::SparseSolver;
 use lce_opt::driver::{self, DriverState, IterationLog, StopReason};
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -123,7 +124,7 @@ fn main() -> anyhow::Result<()> {
         settings.max_iterations = (state.iteration + 1).min(opt.max_iterations);
         let first = logs.len();
         let before = (
-            pb.newton.linear.timings.factorisations,
+            pb.solver.newton.linear.timings().factorisations,
             state.mma.workspace.interior_point_iterations,
         );
         let stop = driver::optimise(&mut pb, &settings, &mut state, &mut |log, _| {
@@ -131,7 +132,7 @@ fn main() -> anyhow::Result<()> {
             true
         })?;
         let used = (
-            pb.newton.linear.timings.factorisations - before.0,
+            pb.solver.newton.linear.timings().factorisations - before.0,
             state.mma.workspace.interior_point_iterations - before.1,
         );
         // Newton iterations at the current equilibrium (the factorisation held already)
@@ -145,14 +146,18 @@ fn main() -> anyhow::Result<()> {
             for _ in 0..3 {
                 let t = Instant::now();
                 let ev = pb
-                    .newton
+                    .solver
+                    .shell
                     .assembler
                     .evaluate(&pb.model, ws, &scales, 1.0, true);
                 let ta = t.elapsed().as_secs_f64();
-                pb.newton.linear.factorize_tangent(&pb.newton.assembler)?;
+                pb.solver
+                    .newton
+                    .linear
+                    .factorize(pb.solver.shell.assembler.matrix())?;
                 let tf = t.elapsed().as_secs_f64();
                 let mut b: Vec<f64> = ev.residual.iter().map(|r| -r).collect();
-                pb.newton.linear.solve(&mut b)?;
+                pb.solver.newton.linear.solve(&mut b)?;
                 let ts = t.elapsed().as_secs_f64();
                 ref_assembly.push(ta);
                 ref_numeric.push(tf - ta);
@@ -181,7 +186,8 @@ fn main() -> anyhow::Result<()> {
             if logs.len().is_multiple_of(10) {
                 for _ in 0..3 {
                     let t = Instant::now();
-                    pb.newton
+                    pb.solver
+                        .shell
                         .assembler
                         .evaluate(&pb.model, ws, &scales, 1.0, false);
                     ref_residual.push(t.elapsed().as_secs_f64());
@@ -218,12 +224,12 @@ fn main() -> anyhow::Result<()> {
     let sum = |f: fn(&IterationLog) -> f64| logs.iter().map(f).sum::<f64>();
     let design_it = sum(|l| l.seconds) / iters;
     let (fem, adjoint, update) = (sum(|l| l.fem_s), sum(|l| l.adjoint_s), sum(|l| l.update_s));
-    let lt = pb.newton.linear.timings;
+    let lt = pb.solver.newton.linear.timings();
     // the reference measurements above are in the linear solver's totals: take them out
     let nref = ref_numeric.len();
     let numeric = lt.numeric.as_secs_f64() - ref_numeric.iter().sum::<f64>();
     let solves = lt.solve.as_secs_f64() - ref_solve.iter().sum::<f64>();
-    let assembly = pb.newton.total_assembly.as_secs_f64();
+    let assembly = pb.solver.newton.total_assembly.as_secs_f64();
     let ms = |s: f64| s * 1e3;
     let per = |s: f64| ms(s / iters);
     println!(
@@ -259,8 +265,8 @@ fn main() -> anyhow::Result<()> {
         "  equilibrium: {:.2} Newton iterations (+ {:.2} secant steps), {:.2} factorisations, \
          {:.2} solves (adjoint included); assembly {:.2} ms, numeric factorisation {:.2} ms, \
          solves {:.2} ms",
-        pb.newton.total_iterations as f64 / iters,
-        pb.newton.total_secant_steps as f64 / iters,
+        pb.solver.newton.total_iterations as f64 / iters,
+        pb.solver.newton.total_secant_steps as f64 / iters,
         (lt.factorisations - nref) as f64 / iters,
         (lt.solves - nref) as f64 / iters,
         per(assembly),

@@ -220,36 +220,40 @@ pub fn newton_settings(d: &Design) -> lce_fem::solver::NewtonSettings {
     }
 }
 
-/// The coarse-mesh start of a design's cold solves (docs/theory.md §6): the same design on a
-/// mesh with half the cells in each direction, with a coarse start of its own, as long as
-/// both cell counts are even and the halved ones at least 4. None if the mesh does not
-/// halve or the design's `solver.coarse_start` is off.
-pub fn coarse_start(
+/// The coarse levels of a design's cold solves (docs/theory.md §6), finest first: the same
+/// design on meshes with half the cells in each direction, as long as both cell counts are
+/// even and the halved ones at least 4. No levels (no coarse start) if the mesh does not
+/// halve, if a halved model is no coarsening of the finer one (`CoarseLevel::new`), or if the
+/// design's `solver.coarse_start` is off.
+pub fn coarse_levels(
     design: &Design,
     model: &ShellModel,
-) -> Result<Option<lce_fem::coarse::CoarseStart>, lce_fem::FemError> {
+) -> Result<Vec<lce_fem::coarse::CoarseLevel>, lce_fem::FemError> {
     if !design.solver.coarse_start {
-        return Ok(None);
+        return Ok(Vec::new());
     }
     let (nx, ny) = (design.mesh.nx, design.mesh.ny);
     if nx % 2 != 0 || ny % 2 != 0 || nx / 2 < 4 || ny / 2 < 4 {
-        return Ok(None);
+        return Ok(Vec::new());
     }
     let mut coarse = design.clone();
     coarse.mesh.nx /= 2;
     coarse.mesh.ny /= 2;
     let coarse_model = build(&coarse)?.model;
-    let inner = coarse_start(&coarse, &coarse_model)?;
-    lce_fem::coarse::CoarseStart::new(model, coarse_model, newton_settings(&coarse), inner)
-        .map(Some)
+    let inner = coarse_levels(&coarse, &coarse_model)?;
+    Ok(
+        match lce_fem::coarse::CoarseLevel::new(model, coarse_model) {
+            Some(level) => std::iter::once(level).chain(inner).collect(),
+            None => Vec::new(),
+        },
+    )
 }
 
-/// The Newton solver of a design's model: its `solver` settings and coarse-mesh start.
+/// The equilibrium solver of a design's model: its `solver` settings and coarse levels.
 pub fn newton(
     design: &Design,
     model: &ShellModel,
-) -> Result<lce_fem::solver::Newton, lce_fem::FemError> {
-    let mut newton = lce_fem::solver::Newton::new(model, newton_settings(design));
-    newton.coarse = coarse_start(design, model)?.map(Box::new);
-    Ok(newton)
+) -> Result<lce_fem::multilevel::EquilibriumSolver, lce_fem::FemError> {
+    lce_fem::multilevel::EquilibriumSolver::new(model, newton_settings(design))?
+        .with_coarse_levels(coarse_levels(design, model)?)
 }

@@ -29,7 +29,7 @@ pub fn run(
     // finite differences of the discrete objective need equilibria far tighter than the
     // optimisation does (docs/theory.md §8): every solve converges to the noise floor
     pb.warm_predictor = false;
-    pb.newton.settings.tolerance = pb.newton.settings.tolerance.min(1e-12);
+    pb.solver.newton.settings.tolerance = pb.solver.newton.settings.tolerance.min(1e-12);
     let n = pb.model.n_cells();
     let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
     let rho: Vec<f64> = (0..n).map(|_| rng.random_range(0.3..0.7)).collect();

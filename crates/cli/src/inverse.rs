@@ -749,16 +749,16 @@ pub fn lookup(
     let mut code = 0u8;
     for p in &plans {
         let r = p.r;
-        let mut newton = crate::build::newton(&d, model).map_err(failed)?;
-        let eq = newton
-            .solve(model, &p.level, None, &mut |_| {})
+        let mut solver = crate::build::newton(&d, model).map_err(failed)?;
+        let eq = solver
+            .solve(model, &p.level, lce_fem::solver::Start::Cold, &mut |_| {})
             .map_err(failed)?;
         let wanted = p.wanted;
         let x = eq.state.positions[node];
         let err = dist3([x[0], x[1], x[2]], wanted);
         let sub = dir.join(format!("lookup-{r:.4}"));
         std::fs::create_dir_all(&sub).map_err(failed)?;
-        let energies = newton.assembler.element_energies().to_vec();
+        let energies = solver.shell.assembler.element_energies().to_vec();
         let extra = json!({"ratio": r, "wanted": wanted, "error": err, "error_percent_of_length": 100.0 * err / length,
                            "predicted_center": p.c, "source_ratio": p.source_ratio, "notes": p.notes});
         crate::output::write_outputs(
@@ -989,7 +989,7 @@ impl Refiner {
             }
         );
         let best_iteration = best.unwrap_or(state.iteration + usize::from(!stopped_before_update));
-        let energies = self.pb.newton.assembler.element_energies().to_vec();
+        let energies = self.pb.solver.shell.assembler.element_energies().to_vec();
         let (status, code) = optimise::status_of(&stop);
         let stop_text = match &stop {
             lce_opt::driver::StopReason::Converged { criterion } => {

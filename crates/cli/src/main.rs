@@ -9,7 +9,7 @@ use std::time::Instant;
 
 use anyhow::Context;
 use clap::{Parser, Subcommand};
-use lce_fem::solver::SolveStatus;
+use lce_fem::solver::{SolveStatus, Start};
 use serde_json::json;
 
 #[derive(Parser)]
@@ -283,10 +283,10 @@ fn simulate(path: &Path, pattern: Option<&Path>, out: Option<PathBuf>) -> Result
         model.n_cells(),
         model.n_equations
     );
-    let mut newton = build::newton(&d, model).map_err(invalid)?;
+    let mut solver = build::newton(&d, model).map_err(invalid)?;
     let t_fem = Instant::now();
-    let eq = newton
-        .solve(model, &level, None, &mut |s| {
+    let eq = solver
+        .solve(model, &level, Start::Cold, &mut |s| {
             eprintln!(
                 "  load {:.4} (+{:.4}): {} after {} iterations, |r| = {:.2e}",
                 s.load_factor,
@@ -301,11 +301,7 @@ fn simulate(path: &Path, pattern: Option<&Path>, out: Option<PathBuf>) -> Result
             )
         })
         .map_err(|e| Failure {
-            code: if matches!(e, lce_fem::FemError::Singular) {
-                2
-            } else {
-                1
-            },
+            code: if e.is_bad_input() { 2 } else { 1 },
             error: anyhow::anyhow!("{}: {e}", path.display()),
         })?;
     let fem_s = t_fem.elapsed().as_secs_f64();
@@ -315,7 +311,7 @@ fn simulate(path: &Path, pattern: Option<&Path>, out: Option<PathBuf>) -> Result
             eq.coarse_iterations
         );
     }
-    let energies = newton.assembler.element_energies().to_vec();
+    let energies = solver.shell.assembler.element_energies().to_vec();
     output::write_outputs(
         &d,
         &built,

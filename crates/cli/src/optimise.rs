@@ -238,7 +238,7 @@ pub fn run(args: OptimiseArgs) -> Result<u8, CommandError> {
         return Err(failed(format!("cannot write the checkpoint: {e:#}")));
     }
     let (final_ev, _, best_iteration) = reported_design(&mut pb, &state)?;
-    let energies = pb.newton.assembler.element_energies().to_vec();
+    let energies = pb.solver.shell.assembler.element_energies().to_vec();
     let (status, code) = status_of(&stop);
     let sum = |f: fn(&IterationLog) -> f64| history.iter().map(f).sum::<f64>();
     let timing = json!({
@@ -568,7 +568,7 @@ fn run_path(mut r: PathRun<'_>) -> Result<u8, CommandError> {
         let interrupted = stop == StopReason::Interrupted;
         let total = before + state.iteration;
         let (ev, rho, best_iteration) = reported_design(r.pb, &state)?;
-        let energies = r.pb.newton.assembler.element_energies().to_vec();
+        let energies = r.pb.solver.shell.assembler.element_energies().to_vec();
         let (status, _) = status_of(&stop);
         let folder = format!("target-{:02}", k + 1);
         let sub = r.dir.join(&folder);

@@ -118,17 +118,9 @@ pub fn problem(path: &Path, d: &Design, beta: f64) -> Result<IlluminationProblem
     )
     .map_err(failed)?;
     let projection = HeavisideProjection::new(eta, beta).map_err(|e| bad(path, "--beta", e))?;
-    let mut pb = IlluminationProblem::new(
-        model,
-        objective,
-        filter,
-        projection,
-        fraction_max,
-        build::newton_settings(d),
-    );
+    let solver = build::newton(d, &model).map_err(invalid)?;
+    let mut pb =
+        IlluminationProblem::new(model, objective, filter, projection, fraction_max, solver);
     pb.non_discreteness_max = d.constraints.as_ref().and_then(|c| c.non_discreteness_max);
-    pb.newton.coarse = build::coarse_start(d, &pb.model)
-        .map_err(invalid)?
-        .map(Box::new);
     Ok(pb)
 }

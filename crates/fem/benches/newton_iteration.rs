@@ -5,7 +5,7 @@
 use std::time::{Duration, Instant};
 
 use lce_fem::assembly::Assembler;
-use lce_fem::linear::LinearSolver;
+use lce_fem::linear::{LinearSolver, SparseSolver};
 use lce_fem::mesh::{CellKind, Mesh};
 use lce_fem::model::{edge_loads, ShellModel, ShellState, Support, SupportKind};
 use lce_fem::section::{Actuation, Material, PenetrationProfile};
@@ -75,21 +75,21 @@ fn main() {
                 .unwrap();
             pool.install(|| {
                 let mut asm = Assembler::new(&model);
-                let mut lin = LinearSolver::new();
+                let mut lin = LinearSolver::new(asm.form);
                 let mut state = ShellState::reference(&model.mesh);
                 let ev = asm.evaluate(&model, &state, &scales, 1.0, true);
-                lin.factorize_tangent(&asm).unwrap();
+                lin.factorize(asm.matrix()).unwrap();
                 let mut d: Vec<f64> = ev.residual.iter().map(|r| -r * 0.01).collect();
                 lin.solve(&mut d).unwrap();
                 state.apply_increment(&model, &d, 1.0);
-                let symbolic = lin.timings.symbolic.as_secs_f64() * 1e3;
+                let symbolic = lin.timings().symbolic.as_secs_f64() * 1e3;
                 let (mut ta, mut tn, mut ts) = (Vec::new(), Vec::new(), Vec::new());
                 for _ in 0..reps {
                     let t = Instant::now();
                     let ev = asm.evaluate(&model, &state, &scales, 1.0, true);
                     ta.push(t.elapsed());
                     let t = Instant::now();
-                    lin.factorize_tangent(&asm).unwrap();
+                    lin.factorize(asm.matrix()).unwrap();
                     tn.push(t.elapsed());
                     let mut rhs = ev.residual.clone();
                     let t = Instant::now();

@@ -265,6 +265,15 @@ impl Assembler {
         SparseColMatRef::new(self.upper_symbolic.as_ref(), &self.upper_values)
     }
 
+    /// The tangent of the last evaluation with `want_tangent`, in the assembler's form: what
+    /// a linear solver of that form (`crate::linear::LinearSolver::new(form)`) factorises.
+    pub fn matrix(&self) -> SparseColMatRef<'_, usize, f64> {
+        match self.form {
+            TangentForm::Full => self.tangent(),
+            TangentForm::SymmetricUpper => self.tangent_upper(),
+        }
+    }
+
     /// Element energies of the last evaluation.
     pub fn element_energies(&self) -> &[f64] {
         &self.elem_energy

@@ -1,6 +1,6 @@
-//! Coarse-mesh start of a cold solve (docs/theory.md §6): the equilibrium of the same
-//! structure on a coarser mesh, carried over to the fine mesh as the start of its Newton
-//! iterations instead of load stepping from the flat state.
+//! Coarse levels of a cold solve's start (docs/theory.md §6): a coarser model of the same
+//! structure and the grid transfers between its mesh and the next finer one. The levels are
+//! solved by `crate::multilevel`; this module only builds them and maps between them.
 //!
 //! The coarse model is any model of the same planar reference domain (the builder halves the
 //! cell counts of a structured mesh). Both maps are built once from the reference meshes:
@@ -20,20 +20,22 @@
 //!   the cubic Hermite midpoint, (x_a + x_b)/2 + (h/8)(t_a − t_b), which puts it on a bent
 //!   edge's arc instead of its chord; rigid motions and affine displacements are reproduced
 //!   exactly. Fixed degrees of freedom of the fine model are then reset to the reference.
+//!
+//! A coarse mesh that is no coarsening of the fine one (a reference mesh off the plane z = 0,
+//! a fine node farther than a quarter of the coarse element size from the coarse mesh, or a
+//! coarse cell that holds no fine cell) gives no level, so that a solve gets no start rather
+//! than a wrong one.
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::error::FemError;
 use crate::mesh::Mesh;
 use crate::model::{ShellModel, ShellState, NODE_DOFS};
 use crate::rotation::{exp_so3, log_so3};
-use crate::solver::{Newton, NewtonSettings};
 
-/// A coarser model of the same structure, its own solver (which may hold a coarser start in
-/// turn), and the maps between its mesh and the fine one.
-pub struct CoarseStart {
+/// A coarser model of the same structure and the maps between its mesh and the next finer
+/// one.
+pub struct CoarseLevel {
     pub model: ShellModel,
-    pub newton: Newton,
     /// Per fine node: the coarse nodes of the triangle holding it and their weights.
     weights: Vec<[(usize, f64); 3]>,
     /// Per fine cell: the coarse cell holding its centroid.
@@ -129,20 +131,13 @@ impl<'a> Locator<'a> {
     }
 }
 
-impl CoarseStart {
-    /// The coarse start of `fine` on `coarse`, solved with `settings`; `inner` is the coarse
-    /// model's own coarse start, if any. Both reference meshes must lie in the plane z = 0.
-    pub fn new(
-        fine: &ShellModel,
-        coarse: ShellModel,
-        settings: NewtonSettings,
-        inner: Option<CoarseStart>,
-    ) -> Result<Self, FemError> {
+impl CoarseLevel {
+    /// The level of `coarse` below `fine`, or None if `coarse` is no coarsening of `fine`
+    /// (module docs).
+    pub fn new(fine: &ShellModel, coarse: ShellModel) -> Option<Self> {
         let planar = |m: &Mesh| m.nodes.iter().all(|p| p[2] == 0.0);
         if !planar(&fine.mesh) || !planar(&coarse.mesh) {
-            return Err(FemError::InvalidModel(
-                "a coarse-mesh start needs planar reference meshes (z = 0)".into(),
-            ));
+            return None;
         }
         let locator = Locator::new(&coarse.mesh);
         // a node is located directly, unless the coarse triangle found holds none of the
@@ -167,25 +162,33 @@ impl CoarseStart {
                 .iter()
                 .all(|v| *v >= -1e-9)
         };
-        let weights = fx
-            .iter()
-            .zip(&adjacent)
-            .map(|(p, adj)| {
-                let p = [p[0], p[1]];
-                let (mut t, mut l) = locator.locate(p);
-                if !adj.is_empty() && !adj.iter().any(|&f| in_triangle(centroid(f), t)) {
-                    t = locator.locate(centroid(adj[0])).0;
-                    let [a, b, c] = coarse.mesh.triangles[t];
-                    l = barycentric(p, &cx[a], &cx[b], &cx[c]);
-                }
-                // clamp to the triangle (nodes just outside a curved boundary) and renormalise
-                let l = l.map(|v| v.max(0.0));
-                let s: f64 = l.iter().sum();
-                let tri = coarse.mesh.triangles[t];
-                [0, 1, 2].map(|k| (tri[k], l[k] / s))
-            })
-            .collect();
-        let cell_of = fine
+        let tolerance = 0.25 * coarse.mesh.element_size;
+        let mut weights = Vec::with_capacity(fx.len());
+        for (p, adj) in fx.iter().zip(&adjacent) {
+            let p = [p[0], p[1]];
+            let (mut t, mut l) = locator.locate(p);
+            if !adj.is_empty() && !adj.iter().any(|&f| in_triangle(centroid(f), t)) {
+                t = locator.locate(centroid(adj[0])).0;
+                let [a, b, c] = coarse.mesh.triangles[t];
+                l = barycentric(p, &cx[a], &cx[b], &cx[c]);
+            }
+            // clamp to the triangle (nodes just outside a curved boundary) and renormalise
+            let l = l.map(|v| v.max(0.0));
+            let s: f64 = l.iter().sum();
+            let tri = coarse.mesh.triangles[t];
+            let w = [0, 1, 2].map(|k| (tri[k], l[k] / s));
+            // the point the clamped weights interpolate: farther than the tolerance from the
+            // node, the coarse mesh does not cover the fine one there
+            let q = w.iter().fold([0.0; 2], |q, &(k, wk)| {
+                [q[0] + wk * cx[k][0], q[1] + wk * cx[k][1]]
+            });
+            let off = (q[0] - p[0]).hypot(q[1] - p[1]);
+            if off.is_nan() || off > tolerance {
+                return None;
+            }
+            weights.push(w);
+        }
+        let cell_of: Vec<usize> = fine
             .mesh
             .cell_centroids()
             .iter()
@@ -194,19 +197,24 @@ impl CoarseStart {
                 coarse.mesh.triangle_cell[t]
             })
             .collect();
-        let mut newton = Newton::new(&coarse, settings);
-        newton.coarse = inner.map(Box::new);
-        Ok(CoarseStart {
+        // a coarse cell that holds no fine cell would get no light from the restriction
+        let mut holds = vec![false; coarse.n_cells()];
+        for &c in &cell_of {
+            holds[c] = true;
+        }
+        if holds.contains(&false) {
+            return None;
+        }
+        Some(CoarseLevel {
             fine_cell_areas: fine.mesh.cell_areas(),
             model: coarse,
-            newton,
             weights,
             cell_of,
         })
     }
 
     /// Coarse illumination levels: per coarse cell, the area-weighted mean of the fine cells
-    /// whose centroids it holds (0 for a coarse cell that holds none).
+    /// whose centroids it holds.
     pub fn restrict(&self, illumination: &[f64]) -> Vec<f64> {
         let n = self.model.n_cells();
         let (mut level, mut area) = (vec![0.0; n], vec![0.0; n]);

@@ -12,9 +12,12 @@ pub mod error;
 pub mod linear;
 pub mod mesh;
 pub mod model;
+pub mod multilevel;
+pub mod nonlinear;
 pub mod rotation;
 pub mod section;
 pub mod sensitivity;
 pub mod solver;
+pub mod statics;
 
-pub use error::FemError;
+pub use error::{FemError, LinearError};

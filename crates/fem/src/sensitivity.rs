@@ -11,7 +11,7 @@ use rayon::prelude::*;
 use crate::assembly::gather_nodes;
 use crate::corotational::Vec18;
 use crate::error::FemError;
-use crate::linear::LinearSolver;
+use crate::linear::{LinearSolver, SparseSolver};
 use crate::model::{ShellModel, ShellState, NODE_DOFS};
 
 /// ∂R/∂s_t for every triangle t at `state`: R depends on the actuation scale s_t = λ I_cell

@@ -4,8 +4,9 @@
 mod common;
 
 use lce_fem::model::{ShellModel, ShellState};
+use lce_fem::multilevel::EquilibriumSolver;
 use lce_fem::sensitivity::{add_node_translation_gradient, illumination_gradient};
-use lce_fem::solver::{Newton, NewtonSettings, SolveStatus};
+use lce_fem::solver::{NewtonSettings, SolveStatus, Start};
 use rand::{Rng, SeedableRng};
 
 fn strip(nx: usize, ny: usize, width: f64) -> ShellModel {
@@ -43,13 +44,16 @@ fn check(model: ShellModel) {
         .unwrap()
         .node;
     let target = [15.0, 1.0, 8.0];
-    let mut newton = Newton::new(&model, settings());
-    let eq = newton.solve(&model, &illum, None, &mut |_| {}).unwrap();
+    let mut solver = EquilibriumSolver::new(&model, settings()).unwrap();
+    let eq = solver
+        .solve(&model, &illum, Start::Cold, &mut |_| {})
+        .unwrap();
     assert_eq!(eq.status, SolveStatus::Converged);
     let (_, g) = objective(&eq.state, tip, target);
     let mut dj = vec![0.0; model.n_equations];
     add_node_translation_gradient(&model, tip, g, &mut dj);
-    let grad = illumination_gradient(&model, &eq.state, &mut newton.linear, 1.0, &dj).unwrap();
+    let grad =
+        illumination_gradient(&model, &eq.state, &mut solver.newton.linear, 1.0, &dj).unwrap();
     let gmax = grad.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let h = 1e-5;
     let mut worst: f64 = 0.0;
@@ -59,8 +63,14 @@ fn check(model: ShellModel) {
         for (k, sgn) in [1.0, -1.0].iter().enumerate() {
             let mut il = illum.clone();
             il[e] += sgn * h;
-            let mut nw = Newton::new(&model, settings());
-            let eqp = nw.solve(&model, &il, Some(&eq.state), &mut |_| {}).unwrap();
+            let start = Start::Warm {
+                state: eq.state.clone(),
+                reuse_factorisation: false,
+            };
+            let eqp = EquilibriumSolver::new(&model, settings())
+                .unwrap()
+                .solve(&model, &il, start, &mut |_| {})
+                .unwrap();
             assert_eq!(eqp.status, SolveStatus::Converged);
             fd[k] = objective(&eqp.state, tip, target).0;
         }

@@ -6,11 +6,12 @@
 mod common;
 
 use common::{clamped_strip, max_distance};
-use lce_fem::coarse::CoarseStart;
+use lce_fem::coarse::CoarseLevel;
 use lce_fem::mesh::{CellKind, Mesh};
 use lce_fem::model::{ShellModel, ShellState, Support, SupportKind};
+use lce_fem::multilevel::EquilibriumSolver;
 use lce_fem::rotation::exp_so3;
-use lce_fem::solver::{Newton, NewtonSettings, SolveStatus};
+use lce_fem::solver::{Equilibrium, NewtonSettings, SolveStatus, Start};
 use nalgebra::{Matrix3, Vector3};
 
 fn model(mesh: Mesh, strain: f64, supports: &[Support]) -> ShellModel {
@@ -24,8 +25,8 @@ fn nested_pair() -> (ShellModel, ShellModel) {
     (fine, coarse)
 }
 
-fn start(fine: &ShellModel, coarse: ShellModel) -> CoarseStart {
-    CoarseStart::new(fine, coarse, NewtonSettings::default(), None).unwrap()
+fn start(fine: &ShellModel, coarse: ShellModel) -> CoarseLevel {
+    CoarseLevel::new(fine, coarse).expect("a coarsening")
 }
 
 /// The coarse state x = f(X), R = g(X) at every coarse node.
@@ -136,21 +137,25 @@ fn settings() -> NewtonSettings {
     }
 }
 
+/// A cold solve of `model` under `level` with the coarse levels `levels` (finest first).
+fn cold(model: &ShellModel, level: &[f64], levels: Vec<CoarseLevel>) -> Equilibrium {
+    EquilibriumSolver::new(model, settings())
+        .unwrap()
+        .with_coarse_levels(levels)
+        .unwrap()
+        .solve(model, level, Start::Cold, &mut |_| {})
+        .unwrap()
+}
+
 #[test]
 fn a_coarse_started_cold_solve_reaches_the_load_stepped_equilibrium() {
     let (fine, level) = pinch_strip(40, 8, -0.1);
-    let plain = Newton::new(&fine, settings())
-        .solve(&fine, &level, None, &mut |_| {})
-        .unwrap();
+    let plain = cold(&fine, &level, Vec::new());
     // two levels: 20 × 4, whose own start is 10 × 2
     let (mid, _) = pinch_strip(20, 4, -0.1);
     let (low, _) = pinch_strip(10, 2, -0.1);
-    let inner = CoarseStart::new(&mid, low, settings(), None).unwrap();
-    let mut newton = Newton::new(&fine, settings());
-    newton.coarse = Some(Box::new(
-        CoarseStart::new(&fine, mid, settings(), Some(inner)).unwrap(),
-    ));
-    let eq = newton.solve(&fine, &level, None, &mut |_| {}).unwrap();
+    let lower = start(&mid, low);
+    let eq = cold(&fine, &level, vec![start(&fine, mid), lower]);
     assert_eq!(eq.status, SolveStatus::Converged);
     assert_eq!(plain.status, SolveStatus::Converged);
     let d = max_distance(&eq.state, &plain.state);
@@ -172,14 +177,8 @@ fn a_poor_coarse_start_falls_back_to_load_stepping() {
     // rolled up far past the fine one, and Newton from there does not converge
     let (fine, level) = pinch_strip(40, 8, -0.1);
     let (wrong, _) = pinch_strip(20, 4, -0.5);
-    let plain = Newton::new(&fine, settings())
-        .solve(&fine, &level, None, &mut |_| {})
-        .unwrap();
-    let mut newton = Newton::new(&fine, settings());
-    newton.coarse = Some(Box::new(
-        CoarseStart::new(&fine, wrong, settings(), None).unwrap(),
-    ));
-    let eq = newton.solve(&fine, &level, None, &mut |_| {}).unwrap();
+    let plain = cold(&fine, &level, Vec::new());
+    let eq = cold(&fine, &level, vec![start(&fine, wrong)]);
     assert_eq!(eq.status, SolveStatus::Converged);
     eprintln!(
         "fallback: {} load steps, {} Newton iterations, {} on the coarse mesh",
@@ -205,14 +204,8 @@ fn a_coarse_start_on_a_curved_mesh_reaches_the_load_stepped_equilibrium() {
     };
     let (fine, coarse) = (annulus(4, 24), annulus(2, 12));
     let level = vec![0.6; fine.n_cells()];
-    let plain = Newton::new(&fine, settings())
-        .solve(&fine, &level, None, &mut |_| {})
-        .unwrap();
-    let mut newton = Newton::new(&fine, settings());
-    newton.coarse = Some(Box::new(
-        CoarseStart::new(&fine, coarse, settings(), None).unwrap(),
-    ));
-    let eq = newton.solve(&fine, &level, None, &mut |_| {}).unwrap();
+    let plain = cold(&fine, &level, Vec::new());
+    let eq = cold(&fine, &level, vec![start(&fine, coarse)]);
     assert_eq!(eq.status, SolveStatus::Converged);
     eprintln!(
         "annulus: {} Newton iterations (+ {} coarse), load stepping {}",
@@ -221,6 +214,22 @@ fn a_coarse_start_on_a_curved_mesh_reaches_the_load_stepped_equilibrium() {
     assert_eq!(eq.load_steps, 1);
     let d = max_distance(&eq.state, &plain.state);
     assert!(d < 1e-6, "{d:e}");
+}
+
+#[test]
+fn a_mesh_that_is_no_coarsening_gives_no_level() {
+    let (fine, coarse) = nested_pair();
+    // the coarse mesh of half the domain leaves fine nodes far outside it
+    let half = model(Mesh::rectangle(4.0, 2.0, 8, 4, CellKind::Tri), -0.1, &[]);
+    assert!(CoarseLevel::new(&fine, half).is_none());
+    // a coarse mesh finer than the fine one has cells that hold no fine cell
+    let finer = model(Mesh::rectangle(8.0, 2.0, 32, 16, CellKind::Tri), -0.1, &[]);
+    assert!(CoarseLevel::new(&fine, finer).is_none());
+    // a reference mesh off the plane z = 0
+    let mut lifted = coarse.mesh.clone();
+    lifted.nodes[0][2] = 0.1;
+    assert!(CoarseLevel::new(&fine, model(lifted, -0.1, &[])).is_none());
+    assert!(CoarseLevel::new(&fine, coarse).is_some());
 }
 
 #[test]

@@ -5,8 +5,9 @@
 
 use lce_fem::mesh::{CellKind, Mesh};
 use lce_fem::model::{ShellModel, ShellState, Support, SupportKind};
+use lce_fem::multilevel::EquilibriumSolver;
 use lce_fem::section::{Actuation, Material, PenetrationProfile};
-use lce_fem::solver::{Newton, NewtonSettings};
+use lce_fem::solver::{NewtonSettings, Start};
 use nalgebra::Vector3;
 
 const L: f64 = 100.0;
@@ -57,16 +58,17 @@ fn exact_point(s: f64, a: f64, b: f64, kappa: f64, eps0: f64) -> Vector3<f64> {
 }
 
 fn solve(model: &ShellModel, illum: &[f64]) -> ShellState {
-    let mut newton = Newton::new(
+    let mut solver = EquilibriumSolver::new(
         model,
         NewtonSettings {
             load_steps: 8,
             tolerance: 1e-10,
             ..Default::default()
         },
-    );
-    let eq = newton
-        .solve(model, illum, None, &mut |s| {
+    )
+    .unwrap();
+    let eq = solver
+        .solve(model, illum, Start::Cold, &mut |s| {
             if std::env::var("ARC_LOG").is_ok() {
                 eprintln!(
                     "lf {:.4} inc {:.4} ok {} res {:?}",

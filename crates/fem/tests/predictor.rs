@@ -7,7 +7,8 @@ mod common;
 
 use common::max_distance;
 use lce_fem::model::ShellModel;
-use lce_fem::solver::{Newton, NewtonSettings, SolveStatus};
+use lce_fem::multilevel::EquilibriumSolver;
+use lce_fem::solver::{NewtonSettings, SolveStatus, Start};
 
 fn strip() -> ShellModel {
     common::clamped_strip((30.0, 4.0), (30, 2), (-0.1, 0.0), 0.0)
@@ -40,9 +41,9 @@ fn second_order_predictor_cuts_the_predictor_residual_and_iterations() {
         secant_steps: 0,
         ..Default::default()
     };
-    let mut newton = Newton::new(&model, settings);
-    let first = newton
-        .solve(&model, &pattern(&model, 0), None, &mut |_| {})
+    let mut solver = EquilibriumSolver::new(&model, settings).unwrap();
+    let first = solver
+        .solve(&model, &pattern(&model, 0), Start::Cold, &mut |_| {})
         .unwrap();
     assert_eq!(first.status, SolveStatus::Converged);
     let mut state = first.state;
@@ -50,36 +51,32 @@ fn second_order_predictor_cuts_the_predictor_residual_and_iterations() {
     let (mut with_memory, mut without_memory) = (0, 0);
     for k in 1..8 {
         let illum = pattern(&model, k);
-        // the same warm start without the memory, on a copy of the solver state
-        let mut plain = Newton::new(&model, settings);
-        plain.linear = std::mem::take(&mut newton.linear);
-        plain.reuse_factorisation = true;
-        let reference = plain
-            .solve(&model, &illum, Some(&state), &mut |_| {})
-            .unwrap();
-        newton.linear = std::mem::take(&mut plain.linear);
+        let warm = || Start::Warm {
+            state: state.clone(),
+            reuse_factorisation: true,
+        };
+        // the same warm start without the memory, with the factorisation the solver holds
+        let mut plain = EquilibriumSolver::new(&model, settings).unwrap();
+        std::mem::swap(&mut plain.newton.linear, &mut solver.newton.linear);
+        let reference = plain.solve(&model, &illum, warm(), &mut |_| {}).unwrap();
         // restore the factorisation the warm start begins with (the previous equilibrium's)
-        let prev = pattern(&model, k - 1);
-        let scales = model.element_scales(&prev, 1.0);
-        newton
-            .assembler
-            .evaluate(&model, &state, &scales, 1.0, true);
-        newton.linear.factorize_tangent(&newton.assembler).unwrap();
-        newton.reuse_factorisation = true;
-        let eq = newton
-            .solve(&model, &illum, Some(&state), &mut |_| {})
+        solver
+            .factorise_tangent_at(&model, &state, &pattern(&model, k - 1))
             .unwrap();
+        let eq = solver.solve(&model, &illum, warm(), &mut |_| {}).unwrap();
         assert_eq!(eq.status, SolveStatus::Converged);
         assert_eq!(eq.load_steps, 1, "the warm start must not fall back");
         // the same equilibrium as without the memory and as a cold solve
-        let cold = Newton::new(&model, settings)
-            .solve(&model, &illum, None, &mut |_| {})
+        let cold = EquilibriumSolver::new(&model, settings)
+            .unwrap()
+            .solve(&model, &illum, Start::Cold, &mut |_| {})
             .unwrap();
         let d_ref = max_distance(&eq.state, &reference.state);
         let d_cold = max_distance(&eq.state, &cold.state);
         assert!(d_ref < 1e-6 && d_cold < 1e-6, "{d_ref:e} {d_cold:e}");
         if k >= 2 {
-            let c = newton
+            let c = solver
+                .newton
                 .last_predictor
                 .expect("a memory from the previous solve");
             checks.push((c.first_order, c.corrected));

@@ -7,8 +7,10 @@
 mod common;
 
 use common::max_distance;
+use lce_fem::linear::SparseSolver;
 use lce_fem::model::{ShellModel, ShellState};
-use lce_fem::solver::{Equilibrium, Newton, NewtonSettings, SolveStatus};
+use lce_fem::multilevel::EquilibriumSolver;
+use lce_fem::solver::{Equilibrium, NewtonSettings, SolveStatus, Start};
 
 fn strip() -> ShellModel {
     common::clamped_strip((30.0, 4.0), (30, 2), (-0.1, 0.0), 0.0)
@@ -35,15 +37,18 @@ fn warm_solve(
     from: usize,
     k: usize,
 ) -> (Equilibrium, usize, usize) {
-    let mut newton = Newton::new(model, settings);
-    let scales = model.element_scales(&pattern(model, from), 1.0);
-    newton.assembler.evaluate(model, start, &scales, 1.0, true);
-    newton.linear.factorize_tangent(&newton.assembler).unwrap();
-    let before = newton.linear.timings.factorisations;
-    newton.reuse_factorisation = true;
+    let mut solver = EquilibriumSolver::new(model, settings).unwrap();
+    solver
+        .factorise_tangent_at(model, start, &pattern(model, from))
+        .unwrap();
+    let before = solver.newton.linear.timings().factorisations;
     let mut final_reference = 0.0;
-    let eq = newton
-        .solve(model, &pattern(model, k), Some(start), &mut |log| {
+    let warm = Start::Warm {
+        state: start.clone(),
+        reuse_factorisation: true,
+    };
+    let eq = solver
+        .solve(model, &pattern(model, k), warm, &mut |log| {
             final_reference = log.reference
         })
         .unwrap();
@@ -54,7 +59,8 @@ fn warm_solve(
     );
     // the accepted state meets the tolerance, |r| ≤ tol · max(λ|f_ref|, √Σ|f_e|²)
     let scales = model.element_scales(&pattern(model, k), 1.0);
-    let ev = newton
+    let ev = solver
+        .shell
         .assembler
         .evaluate(model, &eq.state, &scales, 1.0, false);
     let r = ev.residual.iter().map(|v| v * v).sum::<f64>().sqrt();
@@ -62,8 +68,8 @@ fn warm_solve(
     assert!(r <= bound, "pattern {k}: residual {r:e} above {bound:e}");
     (
         eq,
-        newton.linear.timings.factorisations - before,
-        newton.total_secant_steps,
+        solver.newton.linear.timings().factorisations - before,
+        solver.newton.total_secant_steps,
     )
 }
 
@@ -79,8 +85,9 @@ fn plain() -> NewtonSettings {
 
 /// The cold-solved (plain Newton) equilibrium of pattern `k`.
 fn cold(model: &ShellModel, k: usize) -> ShellState {
-    Newton::new(model, plain())
-        .solve(model, &pattern(model, k), None, &mut |_| {})
+    EquilibriumSolver::new(model, plain())
+        .unwrap()
+        .solve(model, &pattern(model, k), Start::Cold, &mut |_| {})
         .unwrap()
         .state
 }

@@ -6,8 +6,9 @@
 
 use lce_fem::mesh::{CellKind, Mesh};
 use lce_fem::model::{edge_loads, NodalLoad, ShellModel, ShellState, Support, SupportKind};
+use lce_fem::multilevel::EquilibriumSolver;
 use lce_fem::section::{Actuation, Material, PenetrationProfile};
-use lce_fem::solver::{Newton, NewtonSettings, SolveStatus};
+use lce_fem::solver::{NewtonSettings, SolveStatus, Start};
 use nalgebra::Vector3;
 
 fn no_light() -> Actuation {
@@ -50,17 +51,18 @@ fn strip_model(
 }
 
 fn solve(model: &ShellModel, steps: usize) -> ShellState {
-    let mut newton = Newton::new(
+    let mut solver = EquilibriumSolver::new(
         model,
         NewtonSettings {
             load_steps: steps,
             tolerance: 1e-9,
             ..Default::default()
         },
-    );
+    )
+    .unwrap();
     let illum = vec![0.0; model.n_cells()];
-    let eq = newton
-        .solve(model, &illum, None, &mut |s| {
+    let eq = solver
+        .solve(model, &illum, Start::Cold, &mut |s| {
             if std::env::var("SZE_LOG").is_ok() {
                 eprintln!(
                     "lf {:.5} ok {} res {:?}",

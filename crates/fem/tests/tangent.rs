@@ -104,7 +104,8 @@ fn assembled_tangent_matches_central_differences() {
 fn newton_converges_quadratically_near_the_solution() {
     // With no external moments the solver factorises the symmetric part of the tangent (its
     // skew part vanishes at equilibrium); Newton must still converge quadratically.
-    use lce_fem::solver::{Newton, NewtonSettings};
+    use lce_fem::multilevel::EquilibriumSolver;
+    use lce_fem::solver::{NewtonSettings, Start};
     // One full-load Newton solve from the equilibrium under 0.99 of the light, so that the
     // iterations do not depend on how the load-stepping schedule splits the load.
     let model = model(16, 2);
@@ -116,14 +117,25 @@ fn newton_converges_quadratically_near_the_solution() {
         secant_steps: 0,
         ..Default::default()
     };
-    let near = Newton::new(&model, settings)
-        .solve(&model, &vec![0.99; model.n_cells()], None, &mut |_| {})
+    let near = EquilibriumSolver::new(&model, settings)
+        .unwrap()
+        .solve(
+            &model,
+            &vec![0.99; model.n_cells()],
+            Start::Cold,
+            &mut |_| {},
+        )
         .unwrap();
     assert_eq!(near.status, lce_fem::solver::SolveStatus::Converged);
     let illum = vec![1.0; model.n_cells()];
     let mut last = Vec::new();
-    let eq = Newton::new(&model, settings)
-        .solve(&model, &illum, Some(&near.state), &mut |s| {
+    let start = Start::Warm {
+        state: near.state,
+        reuse_factorisation: false,
+    };
+    let eq = EquilibriumSolver::new(&model, settings)
+        .unwrap()
+        .solve(&model, &illum, start, &mut |s| {
             if s.converged {
                 last = s.residuals.clone();
             }
@@ -154,32 +166,36 @@ fn load_increments_reuse_the_factorisation_the_previous_one_ended_with() {
     // from; the previous increment ended by factorising exactly that tangent, so plain
     // Newton factorises once per iteration except at the first iteration of every attempt
     // that follows a converged one.
-    use lce_fem::solver::{Newton, NewtonSettings, SolveStatus};
+    use lce_fem::linear::SparseSolver;
+    use lce_fem::multilevel::EquilibriumSolver;
+    use lce_fem::solver::{NewtonSettings, SolveStatus, Start};
     let model = model(16, 2);
-    let mut newton = Newton::new(
+    let mut solver = EquilibriumSolver::new(
         &model,
         NewtonSettings {
             load_steps: 20,
             secant_steps: 0,
             ..Default::default()
         },
-    );
+    )
+    .unwrap();
     let mut attempts = Vec::new();
-    let eq = newton
-        .solve(&model, &vec![1.0; model.n_cells()], None, &mut |s| {
+    let eq = solver
+        .solve(&model, &vec![1.0; model.n_cells()], Start::Cold, &mut |s| {
             attempts.push(s.converged)
         })
         .unwrap();
+    let factorisations = solver.newton.linear.timings().factorisations;
     assert_eq!(eq.status, SolveStatus::Converged);
     let reused = attempts.windows(2).filter(|w| w[0]).count();
     eprintln!(
         "{} attempts {attempts:?}, {} iterations, {} factorisations",
         attempts.len(),
         eq.iterations,
-        newton.linear.timings.factorisations
+        factorisations
     );
     assert!(reused >= 2, "{attempts:?}");
-    assert_eq!(newton.linear.timings.factorisations, eq.iterations - reused);
+    assert_eq!(factorisations, eq.iterations - reused);
 }
 
 #[test]
@@ -211,44 +227,6 @@ fn assembly_is_bitwise_identical_for_one_and_two_threads() {
     assert!(r1.iter().zip(&r2).all(|(a, b)| a.to_bits() == b.to_bits()));
     assert!(k1.iter().zip(&k2).all(|(a, b)| a.to_bits() == b.to_bits()));
     assert_eq!(e1.to_bits(), e2.to_bits());
-}
-
-#[test]
-fn unsupported_shell_is_reported_not_a_panic() {
-    use lce_fem::solver::{Newton, NewtonSettings};
-    let mesh = Mesh::rectangle(10.0, 3.0, 4, 2, CellKind::Tri);
-    let model = ShellModel::new(
-        mesh,
-        0.5,
-        Material {
-            young: 100.0,
-            poisson: 0.3,
-        },
-        Actuation {
-            strain_parallel: -0.05,
-            strain_perpendicular: 0.0,
-            profile: PenetrationProfile::Linear,
-        },
-        0.0,
-        &[],
-        &[],
-    )
-    .unwrap();
-    let illum = vec![1.0; model.n_cells()];
-    for symmetric in [true, false] {
-        let mut newton = Newton::new(
-            &model,
-            NewtonSettings {
-                symmetric_tangent: Some(symmetric),
-                ..Default::default()
-            },
-        );
-        let err = newton.solve(&model, &illum, None, &mut |_| {}).unwrap_err();
-        assert!(matches!(err, lce_fem::FemError::Singular), "{err}");
-        assert!(err
-            .to_string()
-            .contains("not supported against rigid motion"));
-    }
 }
 
 #[test]
@@ -352,11 +330,11 @@ fn assembled_energy_and_force_are_objective() {
 /// reference state under the actual, non-uniform illumination.
 #[test]
 fn reference_force_without_assembly_matches_the_assembled_one() {
-    use lce_fem::solver::{Newton, NewtonSettings};
+    use lce_fem::statics::StaticShell;
     let model = model(6, 3);
     let mut rng = rand::rngs::StdRng::seed_from_u64(7);
     let illumination: Vec<f64> = (0..model.n_cells()).map(|_| rng.random::<f64>()).collect();
-    let newton = Newton::new(&model, NewtonSettings::default());
+    let shell = StaticShell::new(&model, None).unwrap();
     let mut asm = Assembler::new(&model);
     let reference = ShellState::reference(&model.mesh);
     let ev = asm.evaluate(
@@ -367,7 +345,7 @@ fn reference_force_without_assembly_matches_the_assembled_one() {
         false,
     );
     let assembled = ev.residual.iter().map(|r| r * r).sum::<f64>().sqrt();
-    let cached = newton.reference_force(&model, &illumination);
+    let cached = shell.reference_force(&model, &illumination);
     assert!(assembled > 0.0);
     assert!(
         (cached - assembled).abs() <= 1e-12 * assembled,

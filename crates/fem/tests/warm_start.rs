@@ -6,7 +6,8 @@ mod common;
 
 use common::max_distance;
 use lce_fem::model::ShellModel;
-use lce_fem::solver::{Newton, NewtonSettings, SolveStatus, StepLog};
+use lce_fem::multilevel::EquilibriumSolver;
+use lce_fem::solver::{NewtonSettings, SolveStatus, Start, StepLog};
 
 fn strip() -> ShellModel {
     common::clamped_strip((60.0, 10.0), (60, 4), (-0.1, 0.0), 0.0)
@@ -39,20 +40,20 @@ fn warm_then_cold(
         tolerance: 1e-10,
         ..Default::default()
     };
-    let mut newton = Newton::new(model, settings);
-    let first = newton
-        .solve(model, &band(model, a.0, a.1), None, &mut |_| {})
+    let mut solver = EquilibriumSolver::new(model, settings).unwrap();
+    let first = solver
+        .solve(model, &band(model, a.0, a.1), Start::Cold, &mut |_| {})
         .unwrap();
     assert_eq!(first.status, SolveStatus::Converged);
-    newton.reuse_factorisation = true;
     let mut logs = Vec::new();
-    let warm = newton
-        .solve(
-            model,
-            &band(model, b.0, b.1),
-            Some(&first.state),
-            &mut |s| logs.push(s.clone()),
-        )
+    let start = Start::Warm {
+        state: first.state,
+        reuse_factorisation: true,
+    };
+    let warm = solver
+        .solve(model, &band(model, b.0, b.1), start, &mut |s| {
+            logs.push(s.clone())
+        })
         .unwrap();
     // the reference: a cold solve converged far below the tolerance, so that the distance
     // measures the warm (or handed-over) solve's own error
@@ -60,8 +61,9 @@ fn warm_then_cold(
         tolerance: 1e-12,
         ..settings
     };
-    let cold = Newton::new(model, tight)
-        .solve(model, &band(model, b.0, b.1), None, &mut |_| {})
+    let cold = EquilibriumSolver::new(model, tight)
+        .unwrap()
+        .solve(model, &band(model, b.0, b.1), Start::Cold, &mut |_| {})
         .unwrap();
     (logs, warm, cold)
 }

@@ -165,17 +165,11 @@ pub fn restore_factorisation(
             .into());
         }
     }
-    problem.newton.predictor_memory = state.predictor_memory.clone();
+    problem.solver.newton.predictor_memory = state.predictor_memory.clone();
     if let (Some(ws), Some(il)) = (&state.warm_start, &state.prev_illumination) {
-        let scales = problem.model.element_scales(il, 1.0);
         problem
-            .newton
-            .assembler
-            .evaluate(&problem.model, ws, &scales, 1.0, true);
-        problem
-            .newton
-            .linear
-            .factorize_tangent(&problem.newton.assembler)?;
+            .solver
+            .factorise_tangent_at(&problem.model, ws, il)?;
     }
     Ok(())
 }
@@ -289,7 +283,7 @@ pub fn optimise(
         }
         state.warm_start = Some(ev.equilibrium.state.clone());
         state.prev_illumination = Some(ev.illumination.clone());
-        state.predictor_memory = problem.newton.predictor_memory.clone();
+        state.predictor_memory = problem.solver.newton.predictor_memory.clone();
         if state.objective_scale == 0.0 {
             state.objective_scale = ev.objective.abs().max(1e-12) / 10.0;
         }

@@ -3,8 +3,9 @@
 //! method and the chain rule through projection and filter (SPEC §2, docs/theory.md §8).
 
 use lce_fem::model::{ShellModel, ShellState};
+use lce_fem::multilevel::EquilibriumSolver;
 use lce_fem::sensitivity::illumination_gradient;
-use lce_fem::solver::{Equilibrium, Newton, NewtonSettings, SolveStatus};
+use lce_fem::solver::{Equilibrium, SolveStatus, Start};
 use lce_fem::FemError;
 
 use crate::filter::DensityFilter;
@@ -44,11 +45,13 @@ pub struct IlluminationProblem {
     pub projection: HeavisideProjection,
     /// Upper bound S of the illuminated area fraction.
     pub fraction_max: f64,
-    pub newton: Newton,
+    /// The equilibrium solver of `model` (built for it, with its coarse levels).
+    pub solver: EquilibriumSolver,
     /// Start warm-started solves with the last factorisation (the previous design's
-    /// equilibrium tangent). Off for finite-difference checks, whose perturbed solves must
-    /// converge as tightly as the reference solve (a predictor step with a stale tangent
-    /// ends the iterations nearer the tolerance).
+    /// equilibrium tangent: `Start::Warm` with `reuse_factorisation`). Off for
+    /// finite-difference checks, whose perturbed solves must converge as tightly as the
+    /// reference solve (a predictor step with a stale tangent ends the iterations nearer the
+    /// tolerance).
     pub warm_predictor: bool,
     /// Transition penalty γ Σ_e (ρ_e − ρ̂_e)² towards the previous pattern ρ̂ of a path
     /// (SPEC §2), added to the objective with its gradient 2γ(ρ − ρ̂).
@@ -66,19 +69,18 @@ impl IlluminationProblem {
         filter: DensityFilter,
         projection: HeavisideProjection,
         fraction_max: f64,
-        settings: NewtonSettings,
+        solver: EquilibriumSolver,
     ) -> Self {
         let areas = model.mesh.cell_areas();
         let total: f64 = areas.iter().sum();
         let area_weight = areas.iter().map(|a| a / total).collect();
-        let newton = Newton::new(&model, settings);
         IlluminationProblem {
             model,
             objective,
             filter,
             projection,
             fraction_max,
-            newton,
+            solver,
             warm_predictor: true,
             transition: None,
             non_discreteness_max: None,
@@ -122,15 +124,21 @@ impl IlluminationProblem {
         start: Option<&ShellState>,
     ) -> Result<DesignEvaluation, FemError> {
         let (level, filtered) = self.illumination(rho);
-        self.newton.reuse_factorisation = start.is_some() && self.warm_predictor;
-        let equilibrium = self.newton.solve(&self.model, &level, start, &mut |_| {})?;
+        let start = match start {
+            Some(state) => Start::Warm {
+                state: state.clone(),
+                reuse_factorisation: self.warm_predictor,
+            },
+            None => Start::Cold,
+        };
+        let equilibrium = self.solver.solve(&self.model, &level, start, &mut |_| {})?;
         let t_adj = std::time::Instant::now();
         let (objective, objective_gradient) = if equilibrium.status == SolveStatus::Converged {
             let (mut j, dj_du) = self.objective.evaluate(&self.model, &equilibrium.state);
             let dj_di = illumination_gradient(
                 &self.model,
                 &equilibrium.state,
-                &mut self.newton.linear,
+                &mut self.solver.newton.linear,
                 1.0,
                 &dj_du,
             )?;
