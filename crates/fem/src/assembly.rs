@@ -265,8 +265,8 @@ impl Assembler {
         SparseColMatRef::new(self.upper_symbolic.as_ref(), &self.upper_values)
     }
 
-    /// The tangent of the last evaluation with `want_tangent`, in the assembler's form: what
-    /// a linear solver of that form (`crate::linear::LinearSolver::new(form)`) factorises.
+    /// The tangent of the last evaluation with `want_tangent`, in the assembler's form: the
+    /// matrix a linear solver of that form factorises.
     pub fn matrix(&self) -> SparseColMatRef<'_, usize, f64> {
         match self.form {
             TangentForm::Full => self.tangent(),

@@ -1,6 +1,6 @@
 //! Coarse levels of a cold solve's start (docs/theory.md §6): a coarser model of the same
 //! structure and the grid transfers between its mesh and the next finer one. The levels are
-//! solved by `crate::multilevel`; this module only builds them and maps between them.
+//! solved by `multilevel::EquilibriumSolver`; this module only builds them and maps between them.
 //!
 //! The coarse model is any model of the same planar reference domain (the builder halves the
 //! cell counts of a structured mesh). Both maps are built once from the reference meshes:

@@ -38,7 +38,7 @@ impl FemError {
     }
 }
 
-/// Failures of a sparse linear solver (`crate::linear`).
+/// Failures of a sparse linear solver.
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
 pub enum LinearError {
     /// A zero pivot in the numeric factorisation, or a solve whose solution is not finite.

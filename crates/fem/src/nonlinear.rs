@@ -2,7 +2,7 @@
 //! in a state u that is changed by increments Δu (positions and finite rotations: u ⊕ αΔu
 //! need not be a vector sum) at a load factor λ, which load stepping takes from 0, where the
 //! initial state is in equilibrium, to 1. The static equilibrium of a shell under
-//! illumination (`crate::statics::ShellProblem`) is one; the equations of one step of a time
+//! illumination (`statics::ShellProblem`) is one; the equations of one step of a time
 //! integrator (inertia, damping and internal forces against the loads at the new time, with λ
 //! the fraction of the step) would be another.
 

@@ -78,11 +78,11 @@ pub enum Start<S = ShellState> {
     /// (that of `state`'s tangent under the previous problem), the first step uses it: a
     /// first-order predictor with the equilibrated tangent, instead of one carrying the
     /// not yet relaxed eigenstress of the new pattern, followed by the second-order
-    /// predictor; such a start also gives up by the stall rule. Without it the start is
-    /// plain Newton with the tangent at `state`, allowed every iteration.
+    /// predictor; such a start also gives up by the stall rule. Otherwise the start is plain
+    /// Newton with the tangent at `state`, allowed all `max_iterations`.
     Warm { state: S, reuse_factorisation: bool },
     /// Newton at full load from a state carried over from a coarser mesh's equilibrium
-    /// (`crate::multilevel`); it gives up by the stall rule.
+    /// (`multilevel::EquilibriumSolver`); it gives up by the stall rule.
     Prolongated { state: S },
 }
 
