@@ -16,7 +16,8 @@ use lce_fem::section::{
     SectionLaw, StrainSource,
 };
 use lce_fem::sensitivity::{add_node_translation_gradient, illumination_gradient};
-use lce_fem::solver::{Newton, NewtonSettings, SolveStatus};
+use lce_fem::multilevel::EquilibriumSolver;
+use lce_fem::solver::{NewtonSettings, SolveStatus, Start};
 use rand::{Rng, SeedableRng};
 
 const LIGHT: Actuation = Actuation {
@@ -114,8 +115,8 @@ fn evaluated_light_matches_the_linear_light() {
         .map(|_| rng.random_range(0.0..1.0))
         .collect();
     // a deformed state: the linear model's equilibrium
-    let mut newton = Newton::new(&linear, settings());
-    let eq = newton.solve(&linear, &illum, None, &mut |_| {}).unwrap();
+    let mut newton = EquilibriumSolver::new(&linear, settings()).unwrap();
+    let eq = newton.solve(&linear, &illum, Start::Cold, &mut |_| {}).unwrap();
     assert_eq!(eq.status, SolveStatus::Converged);
     let scales = linear.element_scales(&illum, 0.7);
     let mut a = Assembler::new(&linear);
@@ -170,14 +171,14 @@ fn adjoint_gradient_of_a_quadratic_source_matches_finite_differences() {
         .unwrap()
         .node;
     let target = [15.0, 1.0, 8.0];
-    let mut newton = Newton::new(&model, settings());
-    let eq = newton.solve(&model, &illum, None, &mut |_| {}).unwrap();
+    let mut newton = EquilibriumSolver::new(&model, settings()).unwrap();
+    let eq = newton.solve(&model, &illum, Start::Cold, &mut |_| {}).unwrap();
     assert_eq!(eq.status, SolveStatus::Converged);
     let (_, g) = objective(&eq.state, tip, target);
     let mut dj = vec![0.0; model.n_equations];
     add_node_translation_gradient(&model, tip, g, &mut dj);
     let grad =
-        illumination_gradient(&model, &eq.state, &mut newton.linear, &illum, 1.0, &dj).unwrap();
+        illumination_gradient(&model, &eq.state, &mut newton.newton.linear, &illum, 1.0, &dj).unwrap();
     let gmax = grad.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let h = 1e-5;
     let mut worst: f64 = 0.0;
@@ -187,8 +188,12 @@ fn adjoint_gradient_of_a_quadratic_source_matches_finite_differences() {
         for (k, sgn) in [1.0, -1.0].iter().enumerate() {
             let mut il = illum.clone();
             il[e] += sgn * h;
-            let mut nw = Newton::new(&model, settings());
-            let eqp = nw.solve(&model, &il, Some(&eq.state), &mut |_| {}).unwrap();
+            let mut nw = EquilibriumSolver::new(&model, settings()).unwrap();
+            let start = Start::Warm {
+                state: eq.state.clone(),
+                reuse_factorisation: false,
+            };
+            let eqp = nw.solve(&model, &il, start, &mut |_| {}).unwrap();
             assert_eq!(eqp.status, SolveStatus::Converged);
             fd[k] = objective(&eqp.state, tip, target).0;
         }
@@ -204,7 +209,7 @@ fn adjoint_gradient_of_a_quadratic_source_matches_finite_differences() {
     // the gradient is not that of the light: the derivative is 2 I times the light's
     let light = strip(Arc::new(LIGHT), 8, 2);
     let grad_light =
-        illumination_gradient(&light, &eq.state, &mut newton.linear, &illum, 1.0, &dj).unwrap();
+        illumination_gradient(&light, &eq.state, &mut newton.newton.linear, &illum, 1.0, &dj).unwrap();
     for ((q, l), i) in grad.iter().zip(&grad_light).zip(&illum) {
         assert!((q - 2.0 * i * l).abs() <= 1e-12 * gmax);
     }
