@@ -27,7 +27,8 @@ pub struct EquilibriumSolver {
     pub newton: Newton,
     /// The static problem on the model's own mesh (its assembler holds the last evaluation).
     pub shell: StaticShell,
-    /// Finest first; level k is a coarsening of level k − 1 (level 0 of the model).
+    /// Finest first: `levels[0]` is a coarsening of the model, `levels[k]` of
+    /// `levels[k − 1]`.
     levels: Vec<Level>,
 }
 
@@ -59,11 +60,6 @@ impl EquilibriumSolver {
             });
         }
         Ok(self)
-    }
-
-    /// The number of coarse levels.
-    pub fn coarse_levels(&self) -> usize {
-        self.levels.len()
     }
 
     /// Solve for equilibrium of `model` under `illumination` (one level per design cell) at
