@@ -35,9 +35,9 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use lce_design::design;
 use lce_design::optimise::driver_settings;
 use lce_design::problem::problem;
+use lce_designfile as design;
 use lce_opt::driver::{self, DriverState, IterationLog, StopReason};
 
 fn median(mut v: Vec<f64>) -> f64 {

@@ -8,8 +8,8 @@ use rand::seq::index::sample;
 use rand::{Rng, SeedableRng};
 use serde_json::json;
 
-use crate::design;
 use crate::problem::{bad, failed, problem, CommandError};
+use lce_designfile as design;
 
 pub fn run(
     path: &Path,

@@ -16,9 +16,10 @@ use rayon::prelude::*;
 use serde::Deserialize;
 use serde_json::{json, Value};
 
+use crate::atomic;
 use crate::optimise::{self, OptimiseArgs};
 use crate::problem::{bad, failed, CommandError};
-use crate::{atomic, design};
+use lce_designfile::{self as design, build};
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -115,7 +116,7 @@ pub fn fit(path: &Path, out: Option<PathBuf>) -> Result<u8, CommandError> {
     let t0 = Instant::now();
     let (sweep, base_text, base_path) = load_sweep(path)?;
     let base_design = design::parse_design(&base_text, &base_path)?;
-    let built = crate::build::build(&base_design).map_err(|e| CommandError {
+    let built = build::build(&base_design).map_err(|e| CommandError {
         code: 2,
         error: anyhow!("{}: {e}", base_path.display()),
     })?;
@@ -358,7 +359,7 @@ fn edge_path_lengths(mesh: &lce_fem::mesh::Mesh, from: usize) -> Vec<f64> {
 
 impl Reach {
     /// The reach of `probe` in a design (None without a bound, see above).
-    pub fn of(d: &design::Design, built: &crate::build::Built, probe: &str) -> Option<Reach> {
+    pub fn of(d: &design::Design, built: &build::Built, probe: &str) -> Option<Reach> {
         if !d.loads.is_empty() {
             return None;
         }
@@ -453,7 +454,7 @@ pub fn check_sweep_reach(
     path: &Path,
     sweep: &Sweep,
     d: &design::Design,
-    built: &crate::build::Built,
+    built: &build::Built,
 ) -> Result<(), CommandError> {
     let Some(reach) = Reach::of(d, built, &probe_name(d)) else {
         return Ok(());
@@ -609,7 +610,7 @@ pub fn lookup(
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
             (a.min(p.0), b.max(p.0))
         });
-    let built = crate::build::build(&d).map_err(|e| CommandError {
+    let built = build::build(&d).map_err(|e| CommandError {
         code: 2,
         error: anyhow!("{}: {e}", base.display()),
     })?;
@@ -749,7 +750,7 @@ pub fn lookup(
     let mut code = 0u8;
     for p in &plans {
         let r = p.r;
-        let mut newton = crate::build::newton(&d, model).map_err(failed)?;
+        let mut newton = build::newton(&d, model).map_err(failed)?;
         let eq = newton
             .solve(model, &p.level, None, &mut |_| {})
             .map_err(failed)?;
@@ -947,7 +948,7 @@ impl Refiner {
     fn run(
         &mut self,
         d: &design::Design,
-        built: &crate::build::Built,
+        built: &build::Built,
         wanted: [f64; 3],
         start: &[f64],
         start_eq: &lce_fem::solver::Equilibrium,

@@ -2,9 +2,7 @@
 //! output. The binary (`main.rs`) wires them into commands.
 
 pub mod atomic;
-pub mod build;
 pub mod checkpoint;
-pub mod design;
 pub mod gradcheck;
 pub mod inverse;
 pub mod optimise;

@@ -1,7 +1,8 @@
 //! lce-design: where to shine light on an LCE shell so that it bends into a wanted shape.
 
 use lce_design::render_command;
-use lce_design::{build, design, gradcheck, inverse, optimise, output};
+use lce_design::{gradcheck, inverse, optimise, output};
+use lce_designfile::{self as design, build};
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;

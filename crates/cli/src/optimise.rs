@@ -12,9 +12,9 @@ use lce_opt::projection::{Continuation, HeavisideProjection};
 use serde_json::json;
 
 use crate::checkpoint::{Checkpoint, FinishedTarget, PathProgress};
-use crate::design::{self, OptimizerMethod};
 use crate::problem::{failed, problem, CommandError};
 use crate::{atomic, output, render};
+use lce_designfile::{self as design, build, OptimizerMethod};
 
 /// Continuation schedule for a design: β = 1, 2, 4, … up to `beta_max`, at least 10 and at
 /// most max_iterations/(levels + 2) iterations per level, stepping early once the design
@@ -119,7 +119,7 @@ pub fn run(args: OptimiseArgs) -> Result<u8, CommandError> {
         .map(|f| f.projection.beta_max)
         .unwrap_or(16.0);
     let mut pb = problem(path, &d, 1.0)?;
-    let built = crate::build::build(&d).map_err(failed)?;
+    let built = build::build(&d).map_err(failed)?;
     let dir = match (&args.resume, args.out) {
         (Some(r), _) => r.clone(),
         (None, Some(o)) => o,
@@ -316,7 +316,10 @@ fn progress_line(log: &IterationLog) -> String {
 pub fn write_pattern(mesh: &lce_fem::mesh::Mesh, level: &[f64], dir: &Path) -> anyhow::Result<()> {
     let c = mesh.cell_centroids();
     let c2: Vec<[f64; 2]> = c.iter().map(|p| [p[0], p[1]]).collect();
-    design::write_pattern_csv(&dir.join("pattern.csv"), &c2, level)?;
+    atomic::write_atomic(
+        &dir.join("pattern.csv"),
+        design::pattern_csv(&c2, level)?.as_bytes(),
+    )?;
     let (polygons, bounds) = render::plan_polygons(mesh);
     let w = 1600u32;
     let aspect = (bounds[3] - bounds[1]) / (bounds[2] - bounds[0]).max(1e-12);
@@ -441,7 +444,7 @@ fn resume_problem(
 /// Everything a path optimisation needs.
 struct PathRun<'a> {
     d: &'a design::Design,
-    built: &'a crate::build::Built,
+    built: &'a build::Built,
     pb: &'a mut lce_opt::problem::IlluminationProblem,
     settings: &'a DriverSettings,
     dir: &'a Path,

@@ -9,7 +9,8 @@ use lce_fem::rotation::log_so3;
 use lce_fem::solver::{Equilibrium, SolveStatus};
 use serde_json::{json, Value};
 
-use crate::{atomic, build, design, render, vtu};
+use crate::{atomic, render, vtu};
+use lce_designfile::{self as design, build};
 
 /// design.json: a copy of the design file (its text as read), so that the output folder is
 /// self-contained (`render DIR` takes the mesh from it).

@@ -10,8 +10,7 @@ use lce_opt::objective::Objective;
 use lce_opt::problem::IlluminationProblem;
 use lce_opt::projection::HeavisideProjection;
 
-use crate::build;
-use crate::design::{self, Design, DesignError};
+use lce_designfile::{self as design, build, Design, DesignError};
 
 /// A failure with its exit status (2 bad input, 1 computation).
 pub struct CommandError {

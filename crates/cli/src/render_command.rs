@@ -17,9 +17,9 @@ use std::path::{Path, PathBuf};
 use anyhow::anyhow;
 use serde_json::json;
 
-use crate::design::{self, Design, DesignError};
 use crate::problem::CommandError;
-use crate::{build, render};
+use crate::render;
+use lce_designfile::{self as design, build, Design, DesignError};
 
 /// Allowed `--dpi` values (dots per inch).
 pub const DPI_RANGE: [f64; 2] = [50.0, 2400.0];

@@ -8,7 +8,7 @@ use lce_fem::model::{edge_loads, NodalLoad, ShellModel, Support as FemSupport};
 use lce_fem::section::{Actuation, Material};
 use nalgebra::Vector3;
 
-use crate::design::{
+use crate::schema::{
     read_pattern_csv, Design, DesignError, ElementKind, Geometry, Illumination, Load,
 };
 
@@ -57,7 +57,7 @@ pub fn mesh_of(design: &Design) -> Mesh {
 pub fn build(design: &Design) -> Result<Built, lce_fem::FemError> {
     let mesh = mesh_of(design);
     let edge_nodes =
-        |e: crate::design::Edge| mesh.edges.get(e.as_str()).cloned().unwrap_or_default();
+        |e: crate::schema::Edge| mesh.edges.get(e.as_str()).cloned().unwrap_or_default();
     let mut supports = Vec::new();
     for s in &design.supports {
         let kind = s.fem_kind();

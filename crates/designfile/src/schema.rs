@@ -1942,22 +1942,15 @@ pub fn parse_pattern_csv(
     Ok(levels)
 }
 
-/// Writes pattern.csv atomically: header `element,x,y,level`, one row per element with its
-/// centroid and level (numbers in shortest round-trip form, so reading back is exact).
-pub fn write_pattern_csv(
-    path: &Path,
-    centroids: &[[f64; 2]],
-    levels: &[f64],
-) -> std::io::Result<()> {
+/// The text of a pattern.csv: header `element,x,y,level`, one row per element with its
+/// centroid and level (numbers in shortest round-trip form, so reading back is exact). The
+/// caller writes it (atomically, next to the other results).
+pub fn pattern_csv(centroids: &[[f64; 2]], levels: &[f64]) -> Result<String, PatternLengthError> {
     if centroids.len() != levels.len() {
-        return Err(std::io::Error::new(
-            std::io::ErrorKind::InvalidInput,
-            format!(
-                "pattern: {} centroids but {} levels",
-                centroids.len(),
-                levels.len()
-            ),
-        ));
+        return Err(PatternLengthError {
+            centroids: centroids.len(),
+            levels: levels.len(),
+        });
     }
     let mut s = String::with_capacity(32 * levels.len() + 32);
     s.push_str(PATTERN_HEADER);
@@ -1965,7 +1958,15 @@ pub fn write_pattern_csv(
     for (e, (c, l)) in centroids.iter().zip(levels).enumerate() {
         let _ = writeln!(s, "{e},{},{},{}", c[0], c[1], l);
     }
-    crate::atomic::write_atomic(path, s.as_bytes())
+    Ok(s)
+}
+
+/// A pattern to write whose centroids and levels differ in number.
+#[derive(Debug, thiserror::Error)]
+#[error("pattern: {centroids} centroids but {levels} levels")]
+pub struct PatternLengthError {
+    pub centroids: usize,
+    pub levels: usize,
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -2435,6 +2436,10 @@ mod tests {
         assert!(msgs.len() >= 15);
     }
 
+    fn write_pattern(path: &Path, centroids: &[[f64; 2]], levels: &[f64]) {
+        std::fs::write(path, pattern_csv(centroids, levels).unwrap()).unwrap();
+    }
+
     fn temp_dir(tag: &str) -> PathBuf {
         let d = std::env::temp_dir().join(format!("lce-design-{tag}-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&d);
@@ -2468,7 +2473,7 @@ mod tests {
         );
         // Pattern of the wrong length
         let p = dir.join("designs/p.csv");
-        write_pattern_csv(&p, &[[15.0, 5.0]], &[1.0]).unwrap();
+        write_pattern(&p, &[[15.0, 5.0]], &[1.0]);
         let e = load_design(&dpath).unwrap_err().to_string();
         assert!(
             e.contains("d.json")
@@ -2479,7 +2484,7 @@ mod tests {
         );
         println!("{e}");
         // A good one
-        write_pattern_csv(&p, &[[15.0, 5.0], [45.0, 5.0]], &[1.0, 0.25]).unwrap();
+        write_pattern(&p, &[[15.0, 5.0], [45.0, 5.0]], &[1.0, 0.25]);
         let d = load_design(&dpath).unwrap();
         let levels = read_pattern_csv(&d.illumination_file().unwrap(), d.n_elements()).unwrap();
         assert_eq!(levels, vec![1.0, 0.25]);
@@ -2547,9 +2552,9 @@ mod tests {
         let p = dir.join("pattern.csv");
         let levels: Vec<f64> = (0..50).map(|i| (i as f64 / 49.0).powf(1.7)).collect();
         let cents: Vec<[f64; 2]> = (0..50).map(|i| [i as f64 * 0.1 + 1e-9, 0.3]).collect();
-        write_pattern_csv(&p, &cents, &levels).unwrap();
+        write_pattern(&p, &cents, &levels);
         assert_eq!(read_pattern_csv(&p, 50).unwrap(), levels);
-        assert!(write_pattern_csv(&p, &cents[..3], &levels).is_err());
+        assert!(pattern_csv(&cents[..3], &levels).is_err());
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
