@@ -8,9 +8,9 @@ use lce_fem::model::{edge_loads, NodalLoad, ShellModel, Support as FemSupport};
 use lce_fem::section::{Actuation, Material};
 use nalgebra::Vector3;
 
-use crate::schema::{
-    read_pattern_csv, Design, DesignError, ElementKind, Geometry, Illumination, Load,
-};
+use crate::error::DesignError;
+use crate::resolve::read_pattern_csv;
+use crate::schema::{Design, ElementKind, Geometry, Illumination, Load};
 
 /// A probe resolved to a node.
 #[derive(Debug, Clone)]
@@ -177,7 +177,8 @@ pub fn illumination(
     }
 }
 
-/// Pattern statistics of SPEC §4.
+/// The pattern statistics of result.json (docs/design-files.md, Output): illuminated area
+/// fraction, centre of the illumination and non-discreteness.
 pub struct PatternStats {
     pub illuminated_fraction: f64,
     pub center: [f64; 2],

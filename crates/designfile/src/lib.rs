@@ -1,7 +1,23 @@
-//! Design files of lce-design (docs/design-files.md): their structure, checks and summary,
-//! the pattern files they refer to, and the FEM model and optimisation problem they describe.
+//! Design files of lce-design (docs/design-files.md), in stages: [`load`] reads the JSON into
+//! the types of [`schema`], `validate` checks them without file access, [`resolve`] reads the
+//! files the design refers to (relative to its folder), and [`build`] makes the FEM model of
+//! the design. `describe` gives the summary that `lce-design check` prints, `geometry` the
+//! shape of the undeformed shell the checks measure against.
 
 pub mod build;
+mod describe;
+pub mod error;
+mod format;
+mod geometry;
+pub mod load;
+pub mod resolve;
 pub mod schema;
+mod validate;
 
+pub use error::DesignError;
+pub use load::{load_design, parse_design};
+pub use resolve::{
+    parse_pattern_csv, pattern_csv, read_pattern_csv, PatternLengthError, PATTERN_HEADER,
+};
 pub use schema::*;
+pub use validate::MAX_ELEMENTS;

@@ -1,0 +1,511 @@
+//! Validation of a parsed design: every range and cross-reference, without file access.
+//! Messages name the file, the dotted field path and the allowed range.
+
+use std::path::Path;
+
+use crate::error::DesignError;
+use crate::format::{num, sig};
+use crate::schema::{
+    Design, Edge, ElementKind, Geometry, Illumination, Load, Objective, OptimizerMethod, Probe,
+    Profile, SupportKind, Vec3,
+};
+
+/// The largest mesh accepted (elements), to keep a typo from exhausting memory.
+pub const MAX_ELEMENTS: u64 = 4_000_000;
+
+struct Checker<'a> {
+    file: &'a Path,
+}
+
+type Check = Result<(), DesignError>;
+
+impl Checker<'_> {
+    fn err(&self, field: impl Into<String>, msg: impl Into<String>) -> DesignError {
+        DesignError::Invalid {
+            file: self.file.to_path_buf(),
+            field: field.into(),
+            msg: msg.into(),
+        }
+    }
+    fn fail(&self, field: impl Into<String>, msg: impl Into<String>) -> Check {
+        Err(self.err(field, msg))
+    }
+    fn finite(&self, field: &str, v: f64) -> Check {
+        if v.is_finite() {
+            Ok(())
+        } else {
+            self.fail(field, format!("must be a finite number (got {v})"))
+        }
+    }
+    fn positive(&self, field: &str, v: f64) -> Check {
+        self.finite(field, v)?;
+        if v > 0.0 {
+            Ok(())
+        } else {
+            self.fail(field, format!("must be > 0 (got {v})"))
+        }
+    }
+    /// A finite fraction in (0, 1], or in (0, 1) when `open` (1 excluded).
+    fn fraction(&self, field: &str, v: f64, open: bool) -> Check {
+        self.finite(field, v)?;
+        let (ok, range) = if open {
+            (v > 0.0 && v < 1.0, "(0, 1)")
+        } else {
+            (v > 0.0 && v <= 1.0, "(0, 1]")
+        };
+        if ok {
+            Ok(())
+        } else {
+            self.fail(field, format!("must be in {range} (got {})", num(v)))
+        }
+    }
+    fn vec3(&self, field: &str, v: &Vec3) -> Check {
+        for (i, c) in v.iter().enumerate() {
+            self.finite(&format!("{field}[{i}]"), *c)?;
+        }
+        Ok(())
+    }
+    fn count(&self, field: &str, v: usize, min: usize) -> Check {
+        if v >= min {
+            Ok(())
+        } else {
+            self.fail(field, format!("must be >= {min} (got {v})"))
+        }
+    }
+    fn edge(&self, field: &str, g: &Geometry, e: Edge) -> Check {
+        if g.has_edge(e) {
+            Ok(())
+        } else {
+            let names: Vec<&str> = g.edges().iter().map(|e| e.as_str()).collect();
+            self.fail(
+                field,
+                format!(
+                    "edge '{e}' does not exist on {} (its edges are {})",
+                    match g {
+                        Geometry::Rectangle { .. } => "a rectangle",
+                        Geometry::Annulus { .. } => "an annulus",
+                    },
+                    names.join(", ")
+                ),
+            )
+        }
+    }
+    /// A point of the undeformed mid-surface: within one element size of the shell in the
+    /// plane, and |z| <= max(element size, thickness).
+    fn on_shell(&self, field: &str, what: &str, g: &Geometry, h_e: f64, p: &Vec3) -> Check {
+        self.vec3(field, p)?;
+        let d = g.distance_in_plane(p[0], p[1]);
+        let zmax = h_e.max(g.thickness());
+        if d > h_e {
+            return self.fail(
+                field,
+                format!(
+                    "{what} [{}, {}, {}] lies {} outside the {} in the xy plane, more than one \
+                     element size ({}): it must lie on the undeformed shell",
+                    num(p[0]),
+                    num(p[1]),
+                    num(p[2]),
+                    sig(d),
+                    g.kind_name(),
+                    sig(h_e)
+                ),
+            );
+        }
+        if p[2].abs() > zmax {
+            return self.fail(
+                field,
+                format!(
+                    "{what} [{}, {}, {}] lies {} off the mid-surface z = 0 (at most {} \
+                     allowed): it must lie on the undeformed shell",
+                    num(p[0]),
+                    num(p[1]),
+                    num(p[2]),
+                    sig(p[2].abs()),
+                    sig(zmax)
+                ),
+            );
+        }
+        Ok(())
+    }
+}
+
+pub(crate) fn validate(d: &Design, file: &Path) -> Check {
+    let c = Checker { file };
+
+    // name: it names the output folder out/<name>/.
+    if d.name.trim().is_empty() {
+        return c.fail(
+            "name",
+            "must not be empty (it names the output folder out/<name>/)",
+        );
+    }
+    if d.name.contains(['/', '\\'])
+        || d.name == "."
+        || d.name == ".."
+        || d.name.chars().any(char::is_control)
+    {
+        return c.fail(
+            "name",
+            format!(
+                "'{}' cannot name a folder: no '/', '\\', control characters, '.' or '..'",
+                d.name
+            ),
+        );
+    }
+
+    // geometry
+    match &d.geometry {
+        Geometry::Rectangle {
+            length,
+            width,
+            thickness,
+        } => {
+            c.positive("geometry.length", *length)?;
+            c.positive("geometry.width", *width)?;
+            c.positive("geometry.thickness", *thickness)?;
+        }
+        Geometry::Annulus {
+            inner_radius,
+            outer_radius,
+            angle_deg,
+            thickness,
+        } => {
+            c.positive("geometry.inner_radius", *inner_radius)?;
+            c.positive("geometry.outer_radius", *outer_radius)?;
+            if inner_radius >= outer_radius {
+                return c.fail(
+                    "geometry.inner_radius",
+                    format!(
+                        "must be < geometry.outer_radius (got inner {} >= outer {})",
+                        num(*inner_radius),
+                        num(*outer_radius)
+                    ),
+                );
+            }
+            c.finite("geometry.angle_deg", *angle_deg)?;
+            if !(*angle_deg > 0.0 && *angle_deg <= 360.0) {
+                return c.fail(
+                    "geometry.angle_deg",
+                    format!("must be in (0, 360] (got {})", num(*angle_deg)),
+                );
+            }
+            c.positive("geometry.thickness", *thickness)?;
+        }
+    }
+
+    // mesh
+    c.count("mesh.nx", d.mesh.nx, 1)?;
+    c.count("mesh.ny", d.mesh.ny, 1)?;
+    let per_cell: u64 = if d.mesh.element == ElementKind::Tri {
+        2
+    } else {
+        1
+    };
+    let total = (d.mesh.nx as u128) * (d.mesh.ny as u128) * per_cell as u128;
+    if total > MAX_ELEMENTS as u128 {
+        return c.fail(
+            "mesh",
+            format!(
+                "too many elements: {} x {} cells{} = {} elements (at most {})",
+                d.mesh.nx,
+                d.mesh.ny,
+                if per_cell == 2 { " x 2 triangles" } else { "" },
+                total,
+                MAX_ELEMENTS
+            ),
+        );
+    }
+    let h_e = d.element_size();
+
+    // material
+    c.positive("material.young", d.material.young)?;
+    let nu = d.material.poisson;
+    c.finite("material.poisson", nu)?;
+    if !(nu > -1.0 && nu < 0.5) {
+        return c.fail(
+            "material.poisson",
+            format!("must be in (-1, 0.5) (got {})", num(nu)),
+        );
+    }
+
+    // actuation
+    let a = &d.actuation;
+    for (field, v) in [
+        ("actuation.strain_parallel", a.strain_parallel),
+        ("actuation.strain_perpendicular", a.strain_perpendicular),
+    ] {
+        c.finite(field, v)?;
+        if v.abs() > 0.5 {
+            return c.fail(
+                field,
+                format!(
+                    "must be in [-0.5, 0.5] (got {}): the model is a small-strain model",
+                    num(v)
+                ),
+            );
+        }
+    }
+    c.finite("actuation.director_deg", a.director_deg)?;
+    if let Profile::Exponential { penetration_depth } = a.profile {
+        c.positive("actuation.profile.penetration_depth", penetration_depth)?;
+    }
+
+    // supports
+    for (i, s) in d.supports.iter().enumerate() {
+        let f = format!("supports[{i}]");
+        match (&s.edge, &s.node) {
+            (Some(_), Some(_)) => {
+                return c.fail(&f, "give either 'edge' or 'node', not both");
+            }
+            (None, None) => {
+                return c.fail(&f, "needs 'edge' (an edge name) or 'node' ([x, y, z])");
+            }
+            (Some(e), None) => c.edge(&format!("{f}.edge"), &d.geometry, *e)?,
+            (None, Some(p)) => c.on_shell(&format!("{f}.node"), "the node", &d.geometry, h_e, p)?,
+        }
+        match (s.kind, s.normal) {
+            (SupportKind::Symmetric, None) => {
+                return c.fail(
+                    format!("{f}.normal"),
+                    "a symmetric support needs the normal of its symmetry plane: \"x\", \"y\" or \"z\"",
+                );
+            }
+            (SupportKind::Symmetric, Some(_)) | (_, None) => {}
+            (k, Some(_)) => {
+                return c.fail(
+                    format!("{f}.normal"),
+                    format!("only a symmetric support has a normal (this one is {k:?})")
+                        .to_lowercase(),
+                );
+            }
+        }
+    }
+    if !d
+        .supports
+        .iter()
+        .any(|s| matches!(s.kind, SupportKind::Clamped | SupportKind::Pinned))
+    {
+        return c.fail(
+            "supports",
+            "the shell is not supported against rigid motion: add a clamped or pinned support",
+        );
+    }
+
+    // loads
+    for (i, l) in d.loads.iter().enumerate() {
+        let f = format!("loads[{i}]");
+        match l {
+            Load::EdgeMoment { edge, moment } => {
+                c.edge(&format!("{f}.edge"), &d.geometry, *edge)?;
+                c.vec3(&format!("{f}.moment"), moment)?;
+            }
+            Load::EdgeForce { edge, force } => {
+                c.edge(&format!("{f}.edge"), &d.geometry, *edge)?;
+                c.vec3(&format!("{f}.force"), force)?;
+            }
+            Load::PointForce { at, force } => {
+                c.on_shell(&format!("{f}.at"), "the point", &d.geometry, h_e, at)?;
+                c.vec3(&format!("{f}.force"), force)?;
+            }
+        }
+    }
+
+    // probes
+    for (name, p) in &d.probes {
+        let f = format!("probes.{name}");
+        if name.trim().is_empty() {
+            return c.fail("probes", "a probe name must not be empty");
+        }
+        c.on_shell(
+            &f,
+            &format!("probe '{name}' at"),
+            &d.geometry,
+            h_e,
+            &p.point(),
+        )?;
+        if let Probe::OnEdge { at, edge } = p {
+            c.edge(&format!("{f}.edge"), &d.geometry, *edge)?;
+            let de = d
+                .geometry
+                .distance_to_edge(*edge, at[0], at[1])
+                .unwrap_or(0.0);
+            if de > h_e {
+                return c.fail(
+                    &f,
+                    format!(
+                        "probe '{name}' lies {} from edge {edge}, more than one element size ({})",
+                        sig(de),
+                        sig(h_e)
+                    ),
+                );
+            }
+        }
+    }
+
+    // illumination
+    match &d.illumination {
+        Illumination::Optimise {} => {}
+        Illumination::Uniform { level } => {
+            c.finite("illumination.level", *level)?;
+            if !(0.0..=1.0).contains(level) {
+                return c.fail(
+                    "illumination.level",
+                    format!("must be in [0, 1] (got {})", num(*level)),
+                );
+            }
+        }
+        Illumination::Rects { rects } => {
+            for (i, r) in rects.iter().enumerate() {
+                let f = format!("illumination.rects[{i}]");
+                for (j, v) in r.iter().enumerate() {
+                    c.finite(&format!("{f}[{j}]"), *v)?;
+                }
+                if !(r[0] < r[2] && r[1] < r[3]) {
+                    return c.fail(
+                        &f,
+                        format!(
+                            "must be [x0, y0, x1, y1] with x0 < x1 and y0 < y1 (got [{}, {}, {}, {}])",
+                            num(r[0]),
+                            num(r[1]),
+                            num(r[2]),
+                            num(r[3])
+                        ),
+                    );
+                }
+            }
+        }
+        Illumination::File { path } => {
+            if path.as_os_str().is_empty() {
+                return c.fail("illumination.path", "must name a pattern.csv file");
+            }
+        }
+    }
+    let optimise = d.illumination.is_optimise();
+    if optimise {
+        for (present, field) in [
+            (d.objective.is_some(), "objective"),
+            (d.constraints.is_some(), "constraints"),
+            (d.filter.is_some(), "filter"),
+            (d.optimizer.is_some(), "optimizer"),
+        ] {
+            if !present {
+                return c.fail(field, "is required when illumination.kind is 'optimise'");
+            }
+        }
+    }
+
+    // objective
+    if let Some(o) = &d.objective {
+        let probe_exists = |field: &str, name: &str| -> Check {
+            if d.probes.contains_key(name) {
+                Ok(())
+            } else {
+                let names: Vec<&str> = d.probes.keys().map(|s| s.as_str()).collect();
+                c.fail(
+                    field,
+                    format!(
+                        "unknown probe '{name}' (defined probes: {})",
+                        if names.is_empty() {
+                            "none".to_string()
+                        } else {
+                            names.join(", ")
+                        }
+                    ),
+                )
+            }
+        };
+        match o {
+            Objective::Position { probe, target } => {
+                probe_exists("objective.probe", probe)?;
+                c.vec3("objective.target", target)?;
+            }
+            Objective::TipDisplacement { edge, direction } => {
+                c.edge("objective.edge", &d.geometry, *edge)?;
+                c.vec3("objective.direction", direction)?;
+                if direction.iter().all(|v| *v == 0.0) {
+                    return c.fail("objective.direction", "must not be the zero vector");
+                }
+            }
+            Objective::Path {
+                probe,
+                targets,
+                transition_penalty,
+            } => {
+                probe_exists("objective.probe", probe)?;
+                if targets.is_empty() {
+                    return c.fail("objective.targets", "must list at least one target point");
+                }
+                for (i, t) in targets.iter().enumerate() {
+                    c.vec3(&format!("objective.targets[{i}]"), t)?;
+                }
+                c.finite("objective.transition_penalty", *transition_penalty)?;
+                if *transition_penalty < 0.0 {
+                    return c.fail(
+                        "objective.transition_penalty",
+                        format!("must be >= 0 (got {})", num(*transition_penalty)),
+                    );
+                }
+            }
+        }
+    }
+
+    // constraints
+    if let Some(k) = &d.constraints {
+        let s = k.illuminated_fraction_max;
+        c.fraction("constraints.illuminated_fraction_max", s, false)?;
+        if let Some(nd) = k.non_discreteness_max {
+            c.fraction("constraints.non_discreteness_max", nd, false)?;
+            if d.optimizer.as_ref().map(|o| o.method) == Some(OptimizerMethod::Oc) {
+                return c.fail(
+                    "constraints.non_discreteness_max",
+                    "needs optimizer.method \"mma\" (OC handles the area constraint only)",
+                );
+            }
+        }
+    }
+
+    // filter
+    if let Some(f) = &d.filter {
+        c.positive("filter.radius", f.radius)?;
+        let eta = f.projection.eta;
+        c.fraction("filter.projection.eta", eta, true)?;
+        let b = f.projection.beta_max;
+        c.finite("filter.projection.beta_max", b)?;
+        if b < 1.0 {
+            return c.fail(
+                "filter.projection.beta_max",
+                format!("must be >= 1 (got {})", num(b)),
+            );
+        }
+    }
+
+    // optimizer
+    if let Some(o) = &d.optimizer {
+        c.count("optimizer.max_iterations", o.max_iterations, 1)?;
+        c.positive("optimizer.tolerance", o.tolerance)?;
+        c.fraction("optimizer.move_limit", o.move_limit, false)?;
+    }
+
+    // solver
+    let s = &d.solver;
+    c.count("solver.load_steps", s.load_steps, 1)?;
+    c.fraction("solver.newton_tolerance", s.newton_tolerance, true)?;
+    c.count("solver.max_newton_iterations", s.max_newton_iterations, 1)?;
+    c.fraction("solver.min_step", s.min_step, false)?;
+    if s.secant_steps > 50 {
+        return c.fail(
+            "solver.secant_steps",
+            format!("must be in 0..=50 (got {})", s.secant_steps),
+        );
+    }
+    c.fraction("solver.secant_window", s.secant_window, true)?;
+    Ok(())
+}
+
+impl Design {
+    /// Checks every range and cross-reference, without reading any file; `file` names the
+    /// design in messages.
+    pub fn validate(&self, file: &Path) -> Result<(), DesignError> {
+        validate(self, file)
+    }
+}
