@@ -36,8 +36,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use lce_design::optimise::driver_settings;
-use lce_design::problem::problem;
-use lce_designfile as design;
+use lce_designfile::{self as design, problem};
 use lce_opt::driver::{self, DriverState, IterationLog, StopReason};
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -97,7 +96,7 @@ fn main() -> anyhow::Result<()> {
         .clone()
         .ok_or_else(|| anyhow::anyhow!("{}: no optimizer", path.display()))?;
     let beta_max = d.filter.as_ref().map_or(16.0, |f| f.projection.beta_max);
-    let mut pb = problem(&path, &d, 1.0).map_err(|e| e.error)?;
+    let mut pb = problem(&path, &d, 1.0)?;
     let mut settings = driver_settings(&opt, beta_max);
     let n = pb.model.n_cells();
     println!(

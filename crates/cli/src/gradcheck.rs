@@ -8,8 +8,8 @@ use rand::seq::index::sample;
 use rand::{Rng, SeedableRng};
 use serde_json::json;
 
-use crate::problem::{bad, failed, problem, CommandError};
-use lce_designfile as design;
+use crate::problem::{bad, failed, CommandError};
+use lce_designfile::{self as design, problem};
 
 pub fn run(
     path: &Path,

@@ -924,7 +924,7 @@ impl Refiner {
             .as_ref()
             .map(|f| f.projection.beta_max)
             .unwrap_or(16.0);
-        let pb = crate::problem::problem(base, d, beta)?;
+        let pb = design::problem(base, d, beta)?;
         let settings = lce_opt::driver::DriverSettings {
             method: lce_opt::driver::Method::Mma,
             max_iterations: iterations,

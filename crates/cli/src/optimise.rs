@@ -12,9 +12,9 @@ use lce_opt::projection::{Continuation, HeavisideProjection};
 use serde_json::json;
 
 use crate::checkpoint::{Checkpoint, FinishedTarget, PathProgress};
-use crate::problem::{failed, problem, CommandError};
+use crate::problem::{failed, CommandError};
 use crate::{atomic, output, render};
-use lce_designfile::{self as design, build, OptimizerMethod};
+use lce_designfile::{self as design, build, problem, OptimizerMethod};
 
 /// Continuation schedule for a design: β = 1, 2, 4, … up to `beta_max`, at least 10 and at
 /// most max_iterations/(levels + 2) iterations per level, stepping early once the design

@@ -1,7 +1,7 @@
 //! Design files of lce-design (docs/design-files.md), in stages: [`load`] reads the JSON into
 //! the types of [`schema`], `validate` checks them without file access, [`resolve`] reads the
-//! files the design refers to (relative to its folder), and [`build`] makes the FEM model of
-//! the design. `describe` gives the summary that `lce-design check` prints, `geometry` the
+//! files the design refers to (relative to its folder), [`build`] makes the FEM model of
+//! the design and [`problem`] its optimisation problem. `describe` gives the summary that `lce-design check` prints, `geometry` the
 //! shape of the undeformed shell the checks measure against.
 
 pub mod build;
@@ -10,12 +10,14 @@ pub mod error;
 mod format;
 mod geometry;
 pub mod load;
+pub mod problem;
 pub mod resolve;
 pub mod schema;
 mod validate;
 
 pub use error::DesignError;
 pub use load::{load_design, parse_design};
+pub use problem::{problem, ProblemError};
 pub use resolve::{
     parse_pattern_csv, pattern_csv, read_pattern_csv, PatternLengthError, PATTERN_HEADER,
 };
