@@ -257,10 +257,7 @@ fn out_dir(d: &design::Design, out: Option<PathBuf>) -> Result<PathBuf, Failure>
 
 fn simulate(path: &Path, pattern: Option<&Path>, out: Option<PathBuf>) -> Result<u8, Failure> {
     let t0 = Instant::now();
-    let text = std::fs::read_to_string(path).map_err(|e| design::DesignError::Io {
-        file: path.to_path_buf(),
-        source: e,
-    })?;
+    let text = design::read_text(path)?;
     let d = design::parse_design(&text, path)?;
     // a model the design file cannot be built into (or coarsened): exit 2, naming the file
     let invalid = |e: lce_fem::FemError| Failure {

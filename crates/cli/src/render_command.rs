@@ -195,10 +195,7 @@ fn design_of(
 /// copied design.json whose relative path pointed next to the original) does not matter
 /// here: the levels come from the pattern being rendered.
 pub fn load_design_for_mesh(path: &Path) -> Result<Design, DesignError> {
-    let text = std::fs::read_to_string(path).map_err(|e| DesignError::Io {
-        file: path.to_path_buf(),
-        source: e,
-    })?;
+    let text = design::read_text(path)?;
     match design::parse_design(&text, path) {
         Err(e) if e.field() == Some("illumination.path") => {
             let mut v: serde_json::Value = match serde_json::from_str(&text) {

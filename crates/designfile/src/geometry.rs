@@ -80,13 +80,8 @@ impl Geometry {
                     }
                     (ri - r).max(r - ro).max(0.0)
                 } else {
-                    let d0 = dist_to_segment([x, y], [*ri, 0.0], [*ro, 0.0]);
-                    let d1 = dist_to_segment(
-                        [x, y],
-                        [ri * a.cos(), ri * a.sin()],
-                        [ro * a.cos(), ro * a.sin()],
-                    );
-                    d0.min(d1)
+                    let [(a0, b0), (a1, b1)] = straight_edges(*ri, *ro, a);
+                    dist_to_segment([x, y], a0, b0).min(dist_to_segment([x, y], a1, b1))
                 }
             }
         }
@@ -117,13 +112,10 @@ impl Geometry {
                 ..
             } => {
                 let a = angle_deg.to_radians();
+                let [(a0, b0), (a1, b1)] = straight_edges(*ri, *ro, a);
                 match edge {
-                    Edge::ThetaMin => dist_to_segment(p, [*ri, 0.0], [*ro, 0.0]),
-                    Edge::ThetaMax => dist_to_segment(
-                        p,
-                        [ri * a.cos(), ri * a.sin()],
-                        [ro * a.cos(), ro * a.sin()],
-                    ),
+                    Edge::ThetaMin => dist_to_segment(p, a0, b0),
+                    Edge::ThetaMax => dist_to_segment(p, a1, b1),
                     _ => {
                         let rad = if edge == Edge::RMin { *ri } else { *ro };
                         let t = polar_angle(x, y);
@@ -139,6 +131,15 @@ impl Geometry {
             }
         })
     }
+}
+
+/// The two straight edges of an annulus sector from angle 0 to `a` (radians), each from the
+/// inner to the outer radius: theta_min along +x, theta_max at angle `a`.
+fn straight_edges(ri: f64, ro: f64, a: f64) -> [([f64; 2], [f64; 2]); 2] {
+    [
+        ([ri, 0.0], [ro, 0.0]),
+        ([ri * a.cos(), ri * a.sin()], [ro * a.cos(), ro * a.sin()]),
+    ]
 }
 
 /// Angle of (x, y) in [0, 2 pi).

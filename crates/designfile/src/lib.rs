@@ -19,7 +19,7 @@ pub use error::DesignError;
 pub use load::{load_design, parse_design};
 pub use problem::{problem, ProblemError};
 pub use resolve::{
-    parse_pattern_csv, pattern_csv, read_pattern_csv, PatternLengthError, PATTERN_HEADER,
+    parse_pattern_csv, pattern_csv, read_pattern_csv, read_text, PatternLengthError, PATTERN_HEADER,
 };
 pub use schema::*;
 pub use validate::MAX_ELEMENTS;

@@ -5,16 +5,13 @@
 use std::path::Path;
 
 use crate::error::DesignError;
-use crate::resolve::resolve;
+use crate::resolve::{read_text, resolve};
 use crate::schema::Design;
 use crate::validate::validate;
 
 /// Reads, parses, validates and resolves a design file.
 pub fn load_design(path: &Path) -> Result<Design, DesignError> {
-    let text = std::fs::read_to_string(path).map_err(|e| DesignError::Io {
-        file: path.to_path_buf(),
-        source: e,
-    })?;
+    let text = read_text(path)?;
     parse_design(&text, path)
 }
 

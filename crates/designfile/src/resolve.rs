@@ -64,16 +64,21 @@ pub(crate) fn resolve(mut design: Design, file: &Path) -> Result<Design, DesignE
     Ok(design)
 }
 
+/// The text of a design or pattern file; an error naming the file when it cannot be read.
+pub fn read_text(path: &Path) -> Result<String, DesignError> {
+    std::fs::read_to_string(path).map_err(|e| DesignError::Io {
+        file: path.to_path_buf(),
+        source: e,
+    })
+}
+
 /// The header of pattern.csv.
 pub const PATTERN_HEADER: &str = "element,x,y,level";
 
 /// Reads a pattern.csv (header `element,x,y,level`, one row per element, elements numbered
 /// from 0 in any order, levels in [0, 1]) and returns the levels by element number.
 pub fn read_pattern_csv(path: &Path, n_elements: usize) -> Result<Vec<f64>, DesignError> {
-    let text = std::fs::read_to_string(path).map_err(|e| DesignError::Io {
-        file: path.to_path_buf(),
-        source: e,
-    })?;
+    let text = read_text(path)?;
     parse_pattern_csv(&text, path, n_elements)
 }
 
