@@ -1,5 +1,5 @@
-//! lce-design's library half: design files, the design-to-model build, pictures and VTK
-//! output. The binary (`main.rs`) wires them into commands.
+//! lce-design's library half: pictures, VTK output and the commands' work on the designs
+//! that lce_designfile reads. The binary (`main.rs`) wires them into commands.
 
 pub mod atomic;
 pub mod checkpoint;

@@ -21,11 +21,7 @@ impl Design {
 
     /// `p` resolved against the design file's folder (absolute paths stay as they are).
     pub fn resolve(&self, p: &Path) -> PathBuf {
-        if p.is_absolute() {
-            p.to_path_buf()
-        } else {
-            self.base_dir().join(p)
-        }
+        self.base_dir().join(p)
     }
 
     /// The resolved path of a `file` illumination.
@@ -43,14 +39,9 @@ impl Design {
 pub(crate) fn resolve(mut design: Design, file: &Path) -> Result<Design, DesignError> {
     design.source = Some(file.to_path_buf());
     if let Illumination::File { path } = &design.illumination {
-        let resolved = if path.is_absolute() {
-            path.clone()
-        } else {
-            match file.parent() {
-                Some(p) if !p.as_os_str().is_empty() => p.join(path),
-                _ => path.clone(),
-            }
-        };
+        // the design's folder (empty in the working folder) joined with the path, which
+        // replaces it when absolute
+        let resolved = file.parent().unwrap_or(Path::new("")).join(path);
         if let Err(e) = read_pattern_csv(&resolved, design.n_elements()) {
             return Err(DesignError::Invalid {
                 file: file.to_path_buf(),
