@@ -316,10 +316,8 @@ fn progress_line(log: &IterationLog) -> String {
 pub fn write_pattern(mesh: &lce_fem::mesh::Mesh, level: &[f64], dir: &Path) -> anyhow::Result<()> {
     let c = mesh.cell_centroids();
     let c2: Vec<[f64; 2]> = c.iter().map(|p| [p[0], p[1]]).collect();
-    atomic::write_atomic(
-        &dir.join("pattern.csv"),
-        design::pattern_csv(&c2, level)?.as_bytes(),
-    )?;
+    let csv = design::pattern_csv(&c2, level)?;
+    atomic::write_atomic(&dir.join("pattern.csv"), csv.as_bytes())?;
     let (polygons, bounds) = render::plan_polygons(mesh);
     let w = 1600u32;
     let aspect = (bounds[3] - bounds[1]) / (bounds[2] - bounds[0]).max(1e-12);
