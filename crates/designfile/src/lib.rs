@@ -1,8 +1,9 @@
 //! Design files of lce-design (docs/design-files.md), in stages: [`load`] reads the JSON into
 //! the types of [`schema`], `validate` checks them without file access, [`resolve`] reads the
 //! files the design refers to (relative to its folder), [`build`] makes the FEM model of the
-//! design and [`problem`](mod@problem) its optimisation problem. `describe` gives the summary that
-//! `lce-design check` prints; `geometry` measures the undeformed shell for the checks.
+//! design and [`problem`](mod@problem) its optimisation problem. `describe` gives the
+//! summary that `lce-design check` prints; `geometry` measures the undeformed shell for the
+//! checks.
 
 pub mod build;
 mod describe;
