@@ -35,9 +35,8 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use lce_design::design;
 use lce_design::optimise::driver_settings;
-use lce_design::problem::problem;
+use lce_designfile::{self as design, problem};
 use lce_fem::linear::SparseSolver;
 use lce_opt::driver::{self, DriverState, IterationLog, StopReason};
 
@@ -98,7 +97,7 @@ fn main() -> anyhow::Result<()> {
         .clone()
         .ok_or_else(|| anyhow::anyhow!("{}: no optimizer", path.display()))?;
     let beta_max = d.filter.as_ref().map_or(16.0, |f| f.projection.beta_max);
-    let mut pb = problem(&path, &d, 1.0).map_err(|e| e.error)?;
+    let mut pb = problem(&path, &d, 1.0)?;
     let mut settings = driver_settings(&opt, beta_max);
     let n = pb.model.n_cells();
     println!(

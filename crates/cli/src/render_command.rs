@@ -17,9 +17,8 @@ use std::path::{Path, PathBuf};
 use anyhow::anyhow;
 use serde_json::json;
 
-use crate::build;
-use crate::design::{self, Design, DesignError};
 use crate::problem::CommandError;
+use lce_designfile::{self as design, build, Design, DesignError};
 
 /// Allowed `--dpi` values (dots per inch).
 pub const DPI_RANGE: [f64; 2] = [50.0, 2400.0];
@@ -195,10 +194,7 @@ fn design_of(
 /// copied design.json whose relative path pointed next to the original) does not matter
 /// here: the levels come from the pattern being rendered.
 pub fn load_design_for_mesh(path: &Path) -> Result<Design, DesignError> {
-    let text = std::fs::read_to_string(path).map_err(|e| DesignError::Io {
-        file: path.to_path_buf(),
-        source: e,
-    })?;
+    let text = design::read_text(path)?;
     match design::parse_design(&text, path) {
         Err(e) if e.field() == Some("illumination.path") => {
             let mut v: serde_json::Value = match serde_json::from_str(&text) {

@@ -8,9 +8,9 @@ use lce_fem::model::{edge_loads, NodalLoad, ShellModel, Support as FemSupport};
 use lce_fem::section::{Actuation, Material};
 use nalgebra::Vector3;
 
-use crate::design::{
-    read_pattern_csv, Design, DesignError, ElementKind, Geometry, Illumination, Load,
-};
+use crate::error::DesignError;
+use crate::resolve::read_pattern_csv;
+use crate::schema::{Design, ElementKind, Geometry, Illumination, Load};
 
 /// A probe resolved to a node.
 #[derive(Debug, Clone)]
@@ -57,7 +57,7 @@ pub fn mesh_of(design: &Design) -> Mesh {
 pub fn build(design: &Design) -> Result<Built, lce_fem::FemError> {
     let mesh = mesh_of(design);
     let edge_nodes =
-        |e: crate::design::Edge| mesh.node_sets.get(e.as_str()).cloned().unwrap_or_default();
+        |e: crate::schema::Edge| mesh.node_sets.get(e.as_str()).cloned().unwrap_or_default();
     let mut supports = Vec::new();
     for s in &design.supports {
         let kind = s.fem_kind();
@@ -177,7 +177,8 @@ pub fn illumination(
     }
 }
 
-/// Pattern statistics of SPEC §4.
+/// The pattern statistics of result.json (docs/design-files.md, Output): illuminated area
+/// fraction, centre of the illumination and non-discreteness.
 pub struct PatternStats {
     pub illuminated_fraction: f64,
     pub center: [f64; 2],
