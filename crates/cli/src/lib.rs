@@ -1,7 +1,9 @@
-//! lce-design's library half: design files, the design-to-model build, pictures and VTK
-//! output. The binary (`main.rs`) wires them into commands.
+//! lce-design's library half: design files, the design-to-model build, pictures and the
+//! commands' outputs. The binary (`main.rs`) wires them into commands.
 
-pub mod atomic;
+/// Atomic writes and VTK output (lce-output), for the modules here that write files.
+pub use lce_output::{atomic, vtu};
+
 pub mod build;
 pub mod checkpoint;
 pub mod design;
@@ -12,4 +14,3 @@ pub mod output;
 pub mod problem;
 pub mod render;
 pub mod render_command;
-pub mod vtu;

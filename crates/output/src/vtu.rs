@@ -1,4 +1,4 @@
-//! ParaView output: the shell as a VTK XML unstructured grid (`.vtu`), written with vtkio 0.6
+//! ParaView output: the shell as a VTK XML unstructured grid (`.vtu`), written with vtkio 0.7
 //! (base64 "binary" data arrays, UInt64 headers, native byte order) and atomically.
 
 use std::path::Path;
@@ -103,7 +103,7 @@ fn vtu_bytes(
     }
     let flat_points: Vec<f64> = points.iter().flatten().copied().collect();
     let vtk = Vtk {
-        version: Version::new((1, 0)),
+        version: Version::new_xml(1, 0),
         byte_order: ByteOrder::native(),
         title: String::from("lce-design shell"),
         file_path: None,
