@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::anyhow;
+use lce_output::result::{LookupShape, Optimised, RefinedShape, Status, Timing};
 use nalgebra::{DMatrix, DVector};
 use rayon::prelude::*;
 use serde::Deserialize;
@@ -759,20 +760,26 @@ pub fn lookup(
         let sub = dir.join(format!("lookup-{r:.4}"));
         std::fs::create_dir_all(&sub).map_err(failed)?;
         let energies = newton.assembler.element_energies().to_vec();
-        let extra = json!({"ratio": r, "wanted": wanted, "error": err, "error_percent_of_length": 100.0 * err / length,
-                           "predicted_center": p.c, "source_ratio": p.source_ratio, "notes": p.notes});
-        crate::output::write_outputs(
+        let extra = LookupShape {
+            ratio: r,
+            wanted,
+            error: err,
+            error_percent_of_length: 100.0 * err / length,
+            predicted_center: p.c,
+            source_ratio: p.source_ratio,
+            notes: p.notes.clone(),
+        };
+        let result = crate::output::shape_result(
             &d,
             &built,
             &p.level,
             &eq,
-            &energies,
-            &sub,
             "inverse lookup",
-            json!({}),
-            Some(extra),
-        )
-        .map_err(|e| CommandError { code: 1, error: e })?;
+            Timing::default(),
+            extra,
+        );
+        crate::output::write_outputs(&result, &built, &p.level, &eq, &energies, &sub)
+            .map_err(|e| CommandError { code: 1, error: e })?;
         optimise::write_pattern(&model.mesh, &p.level, &sub)
             .map_err(|e| CommandError { code: 1, error: e })?;
         if eq.status != lce_fem::solver::SolveStatus::Converged {
@@ -877,7 +884,7 @@ struct Refined {
     /// The iteration whose design is reported (iterations + 1: the design after the last
     /// update).
     best_iteration: usize,
-    status: &'static str,
+    status: Status,
     stop: String,
     code: u8,
     folder: PathBuf,
@@ -1010,37 +1017,32 @@ impl Refiner {
         let fraction = self.pb.fraction(&ev.illumination);
         std::fs::create_dir_all(dir).map_err(|e| failed(&e))?;
         let sum = |f: fn(&lce_opt::driver::IterationLog) -> f64| history.iter().map(f).sum::<f64>();
-        let timing = json!({
-            "total_s": t0.elapsed().as_secs_f64(),
-            "fem_s": sum(|l| l.fem_s),
-            "adjoint_s": sum(|l| l.adjoint_s),
-            "update_s": sum(|l| l.update_s),
-        });
-        let extra = json!({
-            "objective": ev.objective,
-            "objective_reported": error,
-            "iterations": state.iteration,
-            "beta": state.beta,
-            "status": status,
-            "stop": stop_text,
-            "target": wanted,
-            "error": error,
-            "error_percent_of_length": 100.0 * error / self.length,
-            "start_error": start_error,
-            "best_iteration": best_iteration,
-        });
-        crate::output::write_outputs(
-            d,
-            built,
-            &ev.illumination,
-            &ev.equilibrium,
-            &energies,
-            dir,
-            "inverse lookup --refine",
-            timing,
-            Some(extra),
-        )
-        .map_err(|e| failed(&e))?;
+        let timing = Timing {
+            total_s: Some(t0.elapsed().as_secs_f64()),
+            fem_s: Some(sum(|l| l.fem_s)),
+            adjoint_s: Some(sum(|l| l.adjoint_s)),
+            update_s: Some(sum(|l| l.update_s)),
+        };
+        let extra = RefinedShape {
+            optimised: Optimised {
+                objective: ev.objective,
+                objective_reported: Some(error),
+                iterations: state.iteration,
+                best_iteration: Some(best_iteration),
+                beta: state.beta,
+                stop: Some(stop_text.clone()),
+            },
+            target: wanted,
+            error,
+            error_percent_of_length: 100.0 * error / self.length,
+            start_error,
+        };
+        let (level, eq) = (&ev.illumination, &ev.equilibrium);
+        let command = "inverse lookup --refine";
+        let mut result = crate::output::shape_result(d, built, level, eq, command, timing, extra);
+        result.status = status;
+        crate::output::write_outputs(&result, built, level, eq, &energies, dir)
+            .map_err(|e| failed(&e))?;
         optimise::write_pattern(&self.pb.model.mesh, &ev.illumination, dir)
             .map_err(|e| failed(&e))?;
         optimise::write_history(&history, dir).map_err(|e| failed(&e))?;

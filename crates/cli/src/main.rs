@@ -10,7 +10,7 @@ use std::time::Instant;
 use anyhow::Context;
 use clap::{Parser, Subcommand};
 use lce_fem::solver::SolveStatus;
-use serde_json::json;
+use lce_output::result::Timing;
 
 #[derive(Parser)]
 #[command(
@@ -316,18 +316,14 @@ fn simulate(path: &Path, pattern: Option<&Path>, out: Option<PathBuf>) -> Result
         );
     }
     let energies = newton.assembler.element_energies().to_vec();
-    output::write_outputs(
-        &d,
-        &built,
-        &level,
-        &eq,
-        &energies,
-        &dir,
-        "simulate",
-        json!({"total_s": t0.elapsed().as_secs_f64(), "fem_s": fem_s}),
-        None,
-    )
-    .context("writing results")?;
+    let timing = Timing {
+        total_s: Some(t0.elapsed().as_secs_f64()),
+        fem_s: Some(fem_s),
+        ..Timing::default()
+    };
+    let result = output::shape_result(&d, &built, &level, &eq, "simulate", timing, ());
+    output::write_outputs(&result, &built, &level, &eq, &energies, &dir)
+        .context("writing results")?;
     optimise::write_pattern(&model.mesh, &level, &dir).context("writing the pattern")?;
     match &eq.status {
         SolveStatus::Converged => {

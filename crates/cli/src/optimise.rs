@@ -9,7 +9,10 @@ use indicatif::{ProgressBar, ProgressStyle};
 use lce_fem::model::ShellState;
 use lce_opt::driver::{self, DriverSettings, DriverState, IterationLog, Method, StopReason};
 use lce_opt::projection::{Continuation, HeavisideProjection};
-use serde_json::json;
+use lce_output::result::{
+    self, MeshSummary, Optimised, PathResult, PathTargetShape, SolveFailure, Status, TargetRow,
+    Timing,
+};
 
 use crate::checkpoint::{Checkpoint, FinishedTarget, PathProgress};
 use crate::design::{self, OptimizerMethod};
@@ -68,9 +71,10 @@ pub struct OptimiseArgs {
 pub fn run(args: OptimiseArgs) -> Result<u8, CommandError> {
     let t0 = Instant::now();
     let resumed = match &args.resume {
-        Some(dir) => {
-            Some(crate::checkpoint::read(dir).map_err(|e| CommandError { code: 2, error: e })?)
-        }
+        Some(dir) => Some(crate::checkpoint::read(dir).map_err(|e| CommandError {
+            code: 2,
+            error: e.into(),
+        })?),
         None => None,
     };
     let (path, design_text) = match (&resumed, &args.design) {
@@ -241,20 +245,19 @@ pub fn run(args: OptimiseArgs) -> Result<u8, CommandError> {
     let energies = pb.newton.assembler.element_energies().to_vec();
     let (status, code) = status_of(&stop);
     let sum = |f: fn(&IterationLog) -> f64| history.iter().map(f).sum::<f64>();
-    let timing = json!({
-        "total_s": t0.elapsed().as_secs_f64(),
-        "fem_s": sum(|l| l.fem_s),
-        "adjoint_s": sum(|l| l.adjoint_s),
-        "update_s": sum(|l| l.update_s),
-    });
-    let mut extra = json!({
-        "objective": final_ev.objective,
-        "objective_reported": pb.objective.reported(final_ev.objective),
-        "iterations": state.iteration,
-        "best_iteration": best_iteration,
-        "beta": state.beta,
-        "status": status,
-        "stop": match &stop {
+    let timing = Timing {
+        total_s: Some(t0.elapsed().as_secs_f64()),
+        fem_s: Some(sum(|l| l.fem_s)),
+        adjoint_s: Some(sum(|l| l.adjoint_s)),
+        update_s: Some(sum(|l| l.update_s)),
+    };
+    let extra = Optimised {
+        objective: final_ev.objective,
+        objective_reported: Some(pb.objective.reported(final_ev.objective)),
+        iterations: state.iteration,
+        best_iteration,
+        beta: state.beta,
+        stop: Some(match &stop {
             StopReason::Converged { criterion } => format!("{criterion} below optimizer.tolerance"),
             StopReason::MaxIterations => "iteration limit".to_string(),
             StopReason::Interrupted => format!(
@@ -263,28 +266,22 @@ pub fn run(args: OptimiseArgs) -> Result<u8, CommandError> {
                 dir.display()
             ),
             StopReason::SolveFailed { .. } => "equilibrium solve failed".to_string(),
-        },
-    });
+        }),
+    };
+    let (level, eq) = (&final_ev.illumination, &final_ev.equilibrium);
+    let mut result = output::shape_result(&d, &built, level, eq, "optimise", timing, extra);
+    result.status = status;
     if let StopReason::SolveFailed {
         last_load_factor,
         message,
     } = &stop
     {
-        extra["last_load_factor"] = json!(last_load_factor);
-        extra["message"] = json!(message);
+        result.failure = Some(SolveFailure {
+            last_load_factor: *last_load_factor,
+            message: message.clone(),
+        });
     }
-    output::write_outputs(
-        &d,
-        &built,
-        &final_ev.illumination,
-        &final_ev.equilibrium,
-        &energies,
-        &dir,
-        "optimise",
-        timing,
-        Some(extra),
-    )
-    .map_err(failed)?;
+    output::write_outputs(&result, &built, level, eq, &energies, &dir).map_err(failed)?;
     write_pattern(&pb.model.mesh, &final_ev.illumination, &dir).map_err(failed)?;
     write_history(&history, &dir).map_err(failed)?;
     if !args.quiet {
@@ -588,23 +585,31 @@ fn run_path(mut r: PathRun<'_>) -> Result<u8, CommandError> {
                 k + 1
             )
         });
-        let mut extra = json!({"objective": ev.objective, "iterations": state.iteration, "best_iteration": best_iteration, "beta": state.beta,
-                           "status": status, "target": target, "error": err, "pattern_change": change});
-        if let Some(t) = &stop_text {
-            extra["stop"] = json!(t);
-        }
-        output::write_outputs(
+        let extra = PathTargetShape {
+            optimised: Optimised {
+                objective: ev.objective,
+                objective_reported: None,
+                iterations: state.iteration,
+                best_iteration,
+                beta: state.beta,
+                stop: stop_text.clone(),
+            },
+            target,
+            error: err,
+            pattern_change: change,
+        };
+        let (level, eq) = (&ev.illumination, &ev.equilibrium);
+        let mut result = output::shape_result(
             r.d,
             r.built,
-            &ev.illumination,
-            &ev.equilibrium,
-            &energies,
-            &sub,
+            level,
+            eq,
             "optimise",
-            json!({}),
-            Some(extra),
-        )
-        .map_err(failed)?;
+            Timing::default(),
+            extra,
+        );
+        result.status = status;
+        output::write_outputs(&result, r.built, level, eq, &energies, &sub).map_err(failed)?;
         write_pattern(&r.pb.model.mesh, &ev.illumination, &sub).map_err(failed)?;
         write_history(&history, &sub).map_err(failed)?;
         eprintln!(
@@ -615,12 +620,17 @@ fn run_path(mut r: PathRun<'_>) -> Result<u8, CommandError> {
             err,
             100.0 * err / length
         );
-        let mut row = json!({"folder": folder, "target": target, "position": [x[0], x[1], x[2]], "error": err,
-                             "error_percent_of_length": 100.0 * err / length, "status": status,
-                             "iterations": state.iteration, "pattern_change": change});
-        if interrupted {
-            row["stopped"] = json!(true);
-        }
+        let row = TargetRow {
+            folder,
+            target,
+            position: [x[0], x[1], x[2]],
+            error: err,
+            error_percent_of_length: 100.0 * err / length,
+            status,
+            iterations: state.iteration,
+            pattern_change: change,
+            stopped: interrupted,
+        };
         let done = FinishedTarget {
             row,
             rho,
@@ -665,8 +675,8 @@ fn run_path(mut r: PathRun<'_>) -> Result<u8, CommandError> {
     write_path_outputs(&r, &progress.finished, None)
 }
 
-/// The top-level outputs of a path run from its finished targets: result.json (SPEC §4
-/// `targets`), path.png and path.gif. `stop`: why a stopped run ended early.
+/// The top-level outputs of a path run from its finished targets: result.json (`targets`,
+/// docs/design-files.md "The optimisation problem"), path.png and path.gif. `stop`: why a stopped run ended early.
 fn write_path_outputs(
     r: &PathRun<'_>,
     finished: &[FinishedTarget],
@@ -674,32 +684,27 @@ fn write_path_outputs(
 ) -> Result<u8, CommandError> {
     let mesh = &r.pb.model.mesh;
     let n_targets = r.targets.len();
-    let failed_any = finished.iter().any(|f| f.row["status"] == "solve_failed");
+    let failed_any = finished.iter().any(|f| f.row.status == Status::SolveFailed);
     let status = match (failed_any, &stop) {
-        (true, _) => "solve_failed",
-        (false, Some(_)) => "max_iterations",
-        (false, None) => "converged",
+        (true, _) => Status::SolveFailed,
+        (false, Some(_)) => Status::MaxIterations,
+        (false, None) => Status::Converged,
     };
-    let mut result = json!({
-        "design": r.d.name,
-        "command": "optimise",
-        "status": status,
-        "objective_kind": "path",
-        "transition_penalty": r.gamma,
-        "mesh": {"nodes": mesh.n_nodes(), "elements": mesh.n_cells(), "triangles": mesh.triangles.len(), "dofs": 6 * mesh.n_nodes()},
-        "targets": finished.iter().map(|f| f.row.clone()).collect::<Vec<_>>(),
-        "timing": {"total_s": r.t0.elapsed().as_secs_f64()},
-    });
-    if let Some(s) = &stop {
-        result["stop"] = json!(s);
-    }
-    atomic::write_atomic(
-        &r.dir.join("result.json"),
-        serde_json::to_string_pretty(&result)
-            .map_err(failed)?
-            .as_bytes(),
-    )
-    .map_err(failed)?;
+    let path_result = PathResult {
+        design: r.d.name.clone(),
+        command: "optimise".to_string(),
+        status,
+        objective_kind: "path".to_string(),
+        transition_penalty: r.gamma,
+        mesh: MeshSummary::of(mesh, None),
+        targets: finished.iter().map(|f| f.row.clone()).collect(),
+        timing: Timing {
+            total_s: Some(r.t0.elapsed().as_secs_f64()),
+            ..Timing::default()
+        },
+        stop: stop.clone(),
+    };
+    result::write(&r.dir.join("result.json"), &path_result).map_err(failed)?;
     let wanted: Vec<[f64; 2]> = r.targets[..finished.len()]
         .iter()
         .map(|t| [t[0], t[2]])
@@ -735,11 +740,12 @@ fn write_path_outputs(
     Ok(if failed_any { 1 } else { 0 })
 }
 
-/// SPEC §4 `status` and the exit status of a stopped optimisation.
-pub(crate) fn status_of(stop: &StopReason) -> (&'static str, u8) {
+/// result.json's `status` (docs/design-files.md "The optimisation problem") and the exit
+/// status of a stopped optimisation.
+pub(crate) fn status_of(stop: &StopReason) -> (Status, u8) {
     match stop {
-        StopReason::Converged { .. } => ("converged", 0),
-        StopReason::MaxIterations | StopReason::Interrupted => ("max_iterations", 0),
-        StopReason::SolveFailed { .. } => ("solve_failed", 1),
+        StopReason::Converged { .. } => (Status::Converged, 0),
+        StopReason::MaxIterations | StopReason::Interrupted => (Status::MaxIterations, 0),
+        StopReason::SolveFailed { .. } => (Status::SolveFailed, 1),
     }
 }

@@ -1,15 +1,20 @@
-//! Result files of the commands: result.json (SPEC §4), deformed.png, shape.vtu, design.json
-//! (a copy of the design file), and for optimisation pattern.csv, pattern.png, history.csv,
-//! history.png. All written atomically.
+//! Result files of the commands: result.json (docs/design-files.md, "Output (`simulate`)"),
+//! deformed.png, shape.vtu, design.json (a copy of the design file), and for optimisation
+//! pattern.csv, pattern.png, history.csv, history.png. All written atomically.
 
+use std::collections::BTreeMap;
 use std::path::Path;
 
 use lce_fem::model::ShellState;
 use lce_fem::rotation::log_so3;
-use lce_fem::solver::{Equilibrium, SolveStatus};
-use serde_json::{json, Value};
+use lce_fem::solver::Equilibrium;
+use lce_output::result::{
+    self, MeshSummary, NewtonSummary, ProbeResult, ShapeResult, SolveFailure, Status, Timing,
+};
+use lce_output::vtu;
+use serde::Serialize;
 
-use crate::{atomic, build, design, render, vtu};
+use crate::{atomic, build, design, render};
 
 /// design.json: a copy of the design file (its text as read), so that the output folder is
 /// self-contained (`render DIR` takes the mesh from it).
@@ -17,74 +22,73 @@ pub fn write_design_copy(dir: &Path, design_text: &str) -> std::io::Result<()> {
     atomic::write_atomic(&dir.join("design.json"), design_text.as_bytes())
 }
 
-pub fn probes_json(built: &build::Built, state: &ShellState) -> Value {
-    let mut m = serde_json::Map::new();
-    for p in &built.probes {
-        let x = state.positions[p.node];
-        let mut v = json!({
-            "reference": p.reference,
-            "position": [x[0], x[1], x[2]],
-            "displacement": [x[0] - p.reference[0], x[1] - p.reference[1], x[2] - p.reference[2]],
-            "node": p.node,
-        });
-        if let Some(w) = &p.warning {
-            v["warning"] = json!(w);
-        }
-        m.insert(p.name.clone(), v);
-    }
-    Value::Object(m)
+/// `probes` of result.json: each probe's node at the state.
+fn probes(built: &build::Built, state: &ShellState) -> BTreeMap<String, ProbeResult> {
+    built
+        .probes
+        .iter()
+        .map(|p| {
+            let x = state.positions[p.node];
+            let probe = ProbeResult {
+                reference: p.reference,
+                position: [x[0], x[1], x[2]],
+                displacement: [
+                    x[0] - p.reference[0],
+                    x[1] - p.reference[1],
+                    x[2] - p.reference[2],
+                ],
+                node: p.node,
+                warning: p.warning.clone(),
+            };
+            (p.name.clone(), probe)
+        })
+        .collect()
 }
 
-#[allow(clippy::too_many_arguments)]
-pub fn write_outputs(
+/// result.json of the equilibrium `eq` under the illumination `level`, with the command's
+/// own fields `run`; its status and failure are the solve's (an optimisation sets its own).
+pub fn shape_result<X>(
     d: &design::Design,
+    built: &build::Built,
+    level: &[f64],
+    eq: &Equilibrium,
+    command: &str,
+    timing: Timing,
+    run: X,
+) -> ShapeResult<X> {
+    let model = &built.model;
+    let stats = build::pattern_stats(&model.mesh, level);
+    ShapeResult {
+        design: d.name.clone(),
+        command: command.to_string(),
+        status: Status::of(&eq.status),
+        mesh: MeshSummary::of(&model.mesh, Some(model.n_equations)),
+        probes: probes(built, &eq.state),
+        illuminated_fraction: stats.illuminated_fraction,
+        pattern_center: stats.center[0].is_finite().then_some(stats.center),
+        non_discreteness: stats.non_discreteness,
+        newton: NewtonSummary::of(eq),
+        load_factor: eq.load_factor,
+        strain_energy: eq.energy,
+        timing,
+        failure: SolveFailure::of(&eq.status),
+        run,
+    }
+}
+
+/// result.json, deformed.png and shape.vtu of the equilibrium `eq` (the one `result`
+/// describes) under the illumination `level`, into `dir`.
+pub fn write_outputs<X: Serialize>(
+    result: &ShapeResult<X>,
     built: &build::Built,
     level: &[f64],
     eq: &Equilibrium,
     element_energy: &[f64],
     dir: &Path,
-    command: &str,
-    timing: Value,
-    extra: Option<Value>,
 ) -> anyhow::Result<()> {
-    let model = &built.model;
-    let mesh = &model.mesh;
-    let stats = build::pattern_stats(mesh, level);
-    let (status, last) = match &eq.status {
-        SolveStatus::Converged => ("converged", None),
-        SolveStatus::Failed {
-            last_load_factor, ..
-        } => ("solve_failed", Some(*last_load_factor)),
-    };
-    let mut result = json!({
-        "design": d.name,
-        "command": command,
-        "status": status,
-        "mesh": {"nodes": mesh.n_nodes(), "elements": mesh.n_cells(), "triangles": mesh.triangles.len(), "dofs": 6 * mesh.n_nodes(), "equations": model.n_equations},
-        "probes": probes_json(built, &eq.state),
-        "illuminated_fraction": stats.illuminated_fraction,
-        "pattern_center": if stats.center[0].is_finite() { json!(stats.center) } else { Value::Null },
-        "non_discreteness": stats.non_discreteness,
-        "newton": {"load_steps": eq.load_steps, "iterations": eq.iterations, "secant_steps": eq.secant_steps, "coarse_iterations": eq.coarse_iterations, "final_residual": eq.final_residual},
-        "load_factor": eq.load_factor,
-        "strain_energy": eq.energy,
-        "timing": timing,
-    });
-    if let Some(l) = last {
-        result["last_load_factor"] = json!(l);
-        if let SolveStatus::Failed { reason, .. } = &eq.status {
-            result["message"] = json!(reason);
-        }
-    }
-    if let Some(Value::Object(m)) = extra {
-        for (k, v) in m {
-            result[k] = v;
-        }
-    }
-    atomic::write_atomic(
-        &dir.join("result.json"),
-        serde_json::to_string_pretty(&result)?.as_bytes(),
-    )?;
+    let mesh = &built.model.mesh;
+    let status = Status::of(&eq.status);
+    result::write(&dir.join("result.json"), result)?;
 
     // per-node and per-cell fields
     let deformed: Vec<[f64; 3]> = eq
@@ -115,7 +119,7 @@ pub fn write_outputs(
     let tri_level: Vec<f64> = mesh.triangle_cell.iter().map(|&c| level[c]).collect();
     render::deformed_png(
         &dir.join("deformed.png"),
-        &format!("{}: deformed shape ({status})", d.name),
+        &format!("{}: deformed shape ({status})", result.design),
         &deformed,
         &mesh.nodes,
         &mesh.triangles,

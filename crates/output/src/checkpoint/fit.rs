@@ -1,0 +1,170 @@
+//! Does a checkpoint fit the design it is resumed with? Catches a checkpoint that was edited
+//! or mixed up with another run's before anything is computed from it.
+
+use super::Checkpoint;
+
+/// How a checkpoint does not fit its design.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FitError {
+    #[error("{what} has {got} entries, the design needs {want}")]
+    Length {
+        what: String,
+        got: usize,
+        want: usize,
+    },
+    #[error("'driver.warm_start' and 'driver.prev_illumination' must be given together")]
+    WarmStart,
+    #[error(
+        "'mma' is for {n} variables and {m} constraints, the design has {cells} and {constraints}"
+    )]
+    MmaSize {
+        n: usize,
+        m: usize,
+        cells: usize,
+        constraints: usize,
+    },
+    #[error("it is at iteration {iteration}, beyond optimizer.max_iterations = {max_iterations}")]
+    BeyondMaxIterations {
+        iteration: usize,
+        max_iterations: usize,
+    },
+    #[error("its history does not list iterations 1 to {iteration}")]
+    History { iteration: usize },
+    #[error("it is a path run's checkpoint, but the design's objective is not 'path'")]
+    NotAPathDesign,
+    #[error("the design's objective is 'path', but the checkpoint has no 'path' progress")]
+    NoPathProgress,
+    #[error("'path' is at target {} with {finished} finished targets, the design has {targets} targets", target + 1)]
+    PathTargets {
+        target: usize,
+        finished: usize,
+        targets: usize,
+    },
+    /// `found` is shown as the file has it (compact JSON), `wanted` as the design has it.
+    #[error(
+        "finished target {number} is {}, the design's target {number} is {wanted:?}",
+        serde_json::Value::from(found.to_vec())
+    )]
+    TargetMoved {
+        number: usize,
+        found: [f64; 3],
+        wanted: [f64; 3],
+    },
+}
+
+fn expect_len(what: impl Into<String>, got: usize, want: usize) -> Result<(), FitError> {
+    if got == want {
+        Ok(())
+    } else {
+        Err(FitError::Length {
+            what: what.into(),
+            got,
+            want,
+        })
+    }
+}
+
+impl Checkpoint {
+    /// Does the checkpoint fit its design: `cells` design cells, `nodes` mesh nodes,
+    /// `constraints` MMA constraints (1, or 2 with `constraints.non_discreteness_max`),
+    /// `targets` for a path objective (None otherwise), at most `max_iterations` per run
+    /// (per target for a path)?
+    pub fn check(
+        &self,
+        cells: usize,
+        nodes: usize,
+        constraints: usize,
+        targets: Option<&[[f64; 3]]>,
+        max_iterations: usize,
+    ) -> Result<(), FitError> {
+        let s = &self.state;
+        expect_len("'driver.rho'", s.rho.len(), cells)?;
+        if let Some(ws) = &s.warm_start {
+            expect_len("'driver.warm_start'", ws.positions.len(), nodes)?;
+        }
+        if let Some(b) = &s.best {
+            expect_len("'driver.best.rho'", b.rho.len(), cells)?;
+        }
+        if let Some(il) = &s.prev_illumination {
+            expect_len("'driver.prev_illumination'", il.len(), cells)?;
+        }
+        if s.warm_start.is_some() != s.prev_illumination.is_some() {
+            return Err(FitError::WarmStart);
+        }
+        let m = &s.mma;
+        if m.n != cells || m.m != constraints {
+            return Err(FitError::MmaSize {
+                n: m.n,
+                m: m.m,
+                cells,
+                constraints,
+            });
+        }
+        for (k, x) in [
+            ("x_old1", &m.x_old1),
+            ("x_old2", &m.x_old2),
+            ("low", &m.low),
+            ("upp", &m.upp),
+        ] {
+            expect_len(format!("'mma.{k}'"), x.len(), cells)?;
+        }
+        let mu = &m.multipliers;
+        if !mu.xsi.is_empty() || !mu.lambda.is_empty() {
+            expect_len("'mma.multipliers.xsi'", mu.xsi.len(), cells)?;
+            expect_len("'mma.multipliers.eta'", mu.eta.len(), cells)?;
+            for (k, x) in [
+                ("lambda", &mu.lambda),
+                ("y", &mu.y),
+                ("mu", &mu.mu),
+                ("s", &mu.s),
+            ] {
+                expect_len(format!("'mma.multipliers.{k}'"), x.len(), constraints)?;
+            }
+        }
+        if s.iteration > max_iterations {
+            return Err(FitError::BeyondMaxIterations {
+                iteration: s.iteration,
+                max_iterations,
+            });
+        }
+        if self.history.len() != s.iteration
+            || self
+                .history
+                .iter()
+                .enumerate()
+                .any(|(k, l)| l.iteration != k + 1)
+        {
+            return Err(FitError::History {
+                iteration: s.iteration,
+            });
+        }
+        match (&self.path, targets) {
+            (None, None) => Ok(()),
+            (Some(_), None) => Err(FitError::NotAPathDesign),
+            (None, Some(_)) => Err(FitError::NoPathProgress),
+            (Some(p), Some(t)) => {
+                if p.target > t.len() || p.finished.len() != p.target {
+                    return Err(FitError::PathTargets {
+                        target: p.target,
+                        finished: p.finished.len(),
+                        targets: t.len(),
+                    });
+                }
+                for (k, f) in p.finished.iter().enumerate() {
+                    let what = |x: &str| format!("finished target {}: '{x}'", k + 1);
+                    expect_len(what("rho"), f.rho.len(), cells)?;
+                    expect_len(what("illumination"), f.illumination.len(), cells)?;
+                    expect_len(what("positions"), f.positions.len(), nodes)?;
+                    if f.row.target != t[k] {
+                        return Err(FitError::TargetMoved {
+                            number: k + 1,
+                            found: f.row.target,
+                            wanted: t[k],
+                        });
+                    }
+                }
+                Ok(())
+            }
+        }
+    }
+}
