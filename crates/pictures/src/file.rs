@@ -1,40 +1,17 @@
 //! Writing a picture: every image is drawn into a temporary file in the target's folder and
-//! then renamed over the target, so that an interrupted run never leaves a half-drawn
-//! picture behind (a rename within one folder is atomic on POSIX file systems and replaces
-//! the target on Windows too); the PNG encoder of the pixel-exact pictures, which records
+//! then renamed over the target (`lce_output::atomic`), so that an interrupted run never
+//! leaves a half-drawn picture behind; the PNG encoder of the pixel-exact pictures, which records
 //! the print resolution; the internal drawing failure and its mapping to [`RenderError`].
 
 use std::fs;
 use std::io;
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::path::Path;
+
+use lce_output::atomic::write_atomic_with;
 
 use plotters::drawing::DrawingAreaErrorKind;
 
 use crate::RenderError;
-
-static COUNTER: AtomicU64 = AtomicU64::new(0);
-
-/// The temporary sibling of `path`: `.NAME.PID-N.tmp.EXT` in the same folder, keeping the
-/// extension (plotters picks the image format from it). Hidden (leading dot), and unique per
-/// process and call, so that concurrent writers of the same target do not clash.
-fn temp_path_for(path: &Path) -> PathBuf {
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let stem = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "output".to_string());
-    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-    let pid = std::process::id();
-    let name = match path.extension() {
-        Some(ext) => format!(".{stem}.{pid}-{n}.tmp.{}", ext.to_string_lossy()),
-        None => format!(".{stem}.{pid}-{n}.tmp"),
-    };
-    dir.join(name)
-}
 
 /// Internal failure while drawing into the temporary file.
 pub(crate) struct Fail(pub(crate) String);
@@ -83,26 +60,7 @@ pub(crate) fn write_image(
     path: &Path,
     draw: impl FnOnce(&Path) -> Result<(), Fail>,
 ) -> Result<(), RenderError> {
-    let tmp = temp_path_for(path);
-    let written = draw(&tmp).and_then(|()| {
-        if !tmp.exists() {
-            return Err(Fail(format!(
-                "the writer for {} produced no file",
-                path.display()
-            )));
-        }
-        fs::rename(&tmp, path).map_err(|e| {
-            Fail(format!(
-                "cannot move {} to {}: {e}",
-                tmp.display(),
-                path.display()
-            ))
-        })
-    });
-    if written.is_err() {
-        let _ = fs::remove_file(&tmp);
-    }
-    written.map_err(|Fail(msg)| RenderError::Draw {
+    write_atomic_with(path, draw).map_err(|Fail(msg)| RenderError::Draw {
         path: path.display().to_string(),
         msg,
     })
