@@ -52,9 +52,15 @@ fn check(model: ShellModel) {
     let (_, g) = objective(&eq.state, tip, target);
     let mut dj = vec![0.0; model.n_equations];
     add_node_translation_gradient(&model, tip, g, &mut dj);
-    let grad =
-        illumination_gradient(&model, &eq.state, &mut solver.newton.linear, &illum, 1.0, &dj)
-            .unwrap();
+    let grad = illumination_gradient(
+        &model,
+        &eq.state,
+        &mut solver.newton.linear,
+        &illum,
+        1.0,
+        &dj,
+    )
+    .unwrap();
     let gmax = grad.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let h = 1e-5;
     let mut worst: f64 = 0.0;

@@ -11,12 +11,12 @@ use lce_fem::assembly::Assembler;
 use lce_fem::eigen::EigenLoad;
 use lce_fem::mesh::{CellKind, Mesh};
 use lce_fem::model::{ShellModel, ShellState, Support, SupportKind};
+use lce_fem::multilevel::EquilibriumSolver;
 use lce_fem::section::{
     Actuation, EigenResultants, ElementAxes, Material, PenetrationProfile, PlaneStressSection,
     SectionLaw, StrainSource,
 };
 use lce_fem::sensitivity::{add_node_translation_gradient, illumination_gradient};
-use lce_fem::multilevel::EquilibriumSolver;
 use lce_fem::solver::{NewtonSettings, SolveStatus, Start};
 use rand::{Rng, SeedableRng};
 
@@ -116,7 +116,9 @@ fn evaluated_light_matches_the_linear_light() {
         .collect();
     // a deformed state: the linear model's equilibrium
     let mut newton = EquilibriumSolver::new(&linear, settings()).unwrap();
-    let eq = newton.solve(&linear, &illum, Start::Cold, &mut |_| {}).unwrap();
+    let eq = newton
+        .solve(&linear, &illum, Start::Cold, &mut |_| {})
+        .unwrap();
     assert_eq!(eq.status, SolveStatus::Converged);
     let scales = linear.element_scales(&illum, 0.7);
     let mut a = Assembler::new(&linear);
@@ -172,13 +174,22 @@ fn adjoint_gradient_of_a_quadratic_source_matches_finite_differences() {
         .node;
     let target = [15.0, 1.0, 8.0];
     let mut newton = EquilibriumSolver::new(&model, settings()).unwrap();
-    let eq = newton.solve(&model, &illum, Start::Cold, &mut |_| {}).unwrap();
+    let eq = newton
+        .solve(&model, &illum, Start::Cold, &mut |_| {})
+        .unwrap();
     assert_eq!(eq.status, SolveStatus::Converged);
     let (_, g) = objective(&eq.state, tip, target);
     let mut dj = vec![0.0; model.n_equations];
     add_node_translation_gradient(&model, tip, g, &mut dj);
-    let grad =
-        illumination_gradient(&model, &eq.state, &mut newton.newton.linear, &illum, 1.0, &dj).unwrap();
+    let grad = illumination_gradient(
+        &model,
+        &eq.state,
+        &mut newton.newton.linear,
+        &illum,
+        1.0,
+        &dj,
+    )
+    .unwrap();
     let gmax = grad.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let h = 1e-5;
     let mut worst: f64 = 0.0;
@@ -208,8 +219,15 @@ fn adjoint_gradient_of_a_quadratic_source_matches_finite_differences() {
     assert!(worst < 1e-5, "{worst:e}");
     // the gradient is not that of the light: the derivative is 2 I times the light's
     let light = strip(Arc::new(LIGHT), 8, 2);
-    let grad_light =
-        illumination_gradient(&light, &eq.state, &mut newton.newton.linear, &illum, 1.0, &dj).unwrap();
+    let grad_light = illumination_gradient(
+        &light,
+        &eq.state,
+        &mut newton.newton.linear,
+        &illum,
+        1.0,
+        &dj,
+    )
+    .unwrap();
     for ((q, l), i) in grad.iter().zip(&grad_light).zip(&illum) {
         assert!((q - 2.0 * i * l).abs() <= 1e-12 * gmax);
     }
