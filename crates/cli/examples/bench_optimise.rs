@@ -1,5 +1,5 @@
-//! What a design iteration costs, in Newton iterations of the same mesh (issue 4's
-//! performance target), measured in one process.
+//! What a design iteration costs, in Newton iterations of the same mesh, measured in one
+//! process (docs/performance.md).
 //!
 //! Run: `cargo run --release -p lce-design --example bench_optimise -- [DESIGN.json]
 //! [--refine K] [--secant K] [--secant-window W] [--no-coarse] [--trace]` (default
@@ -22,9 +22,9 @@
 //! processes on a shared machine, which drifts over seconds to minutes, falls on both alike.
 //! Also printed: the median of the per-iteration ratios, the ratio per 10 iterations, the
 //! first design iteration's (the load-stepped solve from the flat state) and the others', and
-//! the estimator used until session 5 (mean design iteration of a chunk of 10 over the
-//! fastest of the three Newton iterations after the chunk, which sets a mean that includes
-//! the slow moments against a minimum that excludes them).
+//! a chunked estimator (mean design iteration of a chunk of 10 over the fastest of the three
+//! Newton iterations after the chunk, which sets a mean that includes the slow moments
+//! against a minimum that excludes them, and so overstates the ratio under load).
 //!
 //! A residual-only assembly (force without tangent, as the predictors use it) is timed three
 //! times every 10 iterations. Also printed: the split of a design iteration into equilibrium

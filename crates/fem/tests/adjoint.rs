@@ -1,5 +1,5 @@
 //! Adjoint gradient of a probe position objective with respect to the illumination levels,
-//! against central finite differences of converged equilibria (issue 3, Build 1).
+//! against central finite differences of converged equilibria.
 
 mod common;
 

@@ -1,4 +1,4 @@
-//! Exact arcs (issue 2, Must show c): a clamped ν = 0 strip lit uniformly bends into a
+//! Exact arcs: a clamped ν = 0 strip lit uniformly bends into a
 //! circular arc. With the small-strain shell law the exact solution is: rotation θ(S) = κS
 //! (S the reference arc length, κ = -(12/h³) ε∥ F1) and stretch 1 + ε0 (ε0 = ε∥ F0/h), so the
 //! mid-line is x(S) = (1+ε0) sin(κS)/κ, z(S) = (1+ε0)(1 - cos κS)/κ.

@@ -1,4 +1,4 @@
-//! Consistent tangent (issue 2, Must show b): the assembled tangent matches central finite
+//! Consistent tangent: the assembled tangent matches central finite
 //! differences of the assembled internal force at a deformed, actuated state, and Newton
 //! converges quadratically near the solution.
 

@@ -1,4 +1,4 @@
-//! Warm starts that fail (issue 4, Build 2): a warm start that is not converging hands over
+//! Warm starts that fail: a warm start that is not converging hands over
 //! to load stepping from the flat state after a few iterations instead of using up the
 //! iteration limit, and the fallback reaches the same equilibrium as a cold solve.
 

@@ -37,22 +37,18 @@
 //! With a structurally non-empty `P` Clarabel starts from the solution of one
 //! joint system for `(x, z)` and sets `s = −z`; with `P = 0` it takes the
 //! primal start `(x, s)` from `b` and the dual start `z` from `q` separately
-//! (its LP initialisation). We have not analysed why the separate start
-//! suits these subproblems better; the gain is measured. In session 6, at
-//! the then stage-1 tolerance 1e-1, interior-point iterations per update
-//! with `½ d y²` in `P` / in a cone: 5.38 / 4.89 on
-//! `designs/pinch.json`, 6.27 / 5.19 on `pinch-s08.json`, 4.74 / 3.99 on
-//! `tip.json`, 5.39 / 4.49 on the 4× pinch mesh. The random `bench_mma`
-//! subproblems go the other way at m = 3 (5 → 7 at n = 1 200, 4 → 6 at
-//! n = 4 800) and are unchanged at m = 1 (3).
+//! (its LP initialisation), which takes fewer interior-point iterations on the
+//! subproblems of the shipped designs (docs/performance.md).
 //!
-//! Scaling (so that the data keep magnitude ≈ 1 from one MMA iteration to
-//! the next, which makes Clarabel's own equilibration unnecessary; it is off
-//! by default). Clarabel starts every solve from a point whose cone
-//! multipliers are of order one, and at the optimum the multiplier of the
-//! cone of `ŵ_j` is the cost of `ŵ_j` in the Lagrangian,
-//! `(p0_j + Σ_i λ_i p_ij)/(t_j s0)` (`v̂_j` likewise with `q`, `τ`). The
-//! objective is therefore divided by the root mean square of these costs,
+//! # Scaling
+//!
+//! The data keep magnitude ≈ 1 from one MMA iteration to the next, which makes
+//! Clarabel's own equilibration unnecessary (it is off by default). Clarabel
+//! starts every solve from a point whose cone multipliers are of order one, and
+//! at the optimum the multiplier of the cone of `ŵ_j` is the cost of `ŵ_j` in
+//! the Lagrangian, `(p0_j + Σ_i λ_i p_ij)/(t_j s0)` (`v̂_j` likewise with `q`,
+//! `τ`). The objective is therefore divided by the root mean square of these
+//! costs,
 //!
 //! ```text
 //!   s0 = rms_j { (p0_j + Σ_i λ̂_i p_ij)/t_j,  (q0_j + Σ_i λ̂_i q_ij)/τ_j },
@@ -63,19 +59,15 @@
 //! (the stationarity condition of `z` when `z > 0`): zero in the ordinary
 //! problem, where the objective sets the size, and the share of `a0` of each
 //! bounded function in a min–max problem, where `f0 = 0` and the constraints
-//! set it. Dividing by the largest coefficient instead (earlier versions)
-//! leaves the typical cost at about `1/n` when `∂f0/∂x_j ~ 1/n` (means, as in
-//! topology optimisation), so Clarabel started `n` times too far from the
-//! optimal multipliers: measured with the default tolerances of then (1e-4),
-//! 10 → 7 interior-point iterations on the `bench_mma` subproblem at
-//! n = 1e3, m = 1, 14 → 8 at m = 3, and on average 11.4 → 9.4 per update over
-//! the 200 updates of `designs/pinch.json`; without `λ̂` the min–max truss of
-//! the reference tests needs 10–12 instead of 5–7. Constraint row `i` is
-//! divided by `σ_i = max_j max(p_ij/t_j, q_ij/τ_j)`, and `y_i = (s0/c_i) ỹ_i`,
-//! `z = (s0/a0) z̃` so that the costs of `ỹ`, `z̃` are 1. Without the `y, z`
-//! scaling the penalty `c_i/s0` (up to 1e8 in topology optimisation, where
-//! `∂f0/∂x_j ~ 1/n`) dominates `‖q‖`; we measured 30–40 % more interior-point
-//! iterations, and `DualInfeasible` misdetections on the min–max truss.
+//! set it. Dividing by the largest coefficient instead would leave the typical
+//! cost at about `1/n` when `∂f0/∂x_j ~ 1/n` (means, as in topology
+//! optimisation), so that Clarabel would start `n` times too far from the
+//! optimal multipliers. Constraint row `i` is divided by
+//! `σ_i = max_j max(p_ij/t_j, q_ij/τ_j)`, and `y_i = (s0/c_i) ỹ_i`,
+//! `z = (s0/a0) z̃` so that the costs of `ỹ`, `z̃` are 1: otherwise the penalty
+//! `c_i/s0` (up to 1e8 in topology optimisation) dominates `‖q‖`, which costs
+//! interior-point iterations and can make Clarabel misdetect dual
+//! infeasibility.
 //!
 //! Clarabel's standard form is `min ½ uᵀPu + qᵀu  s.t.  Au + s = b, s ∈ K`,
 //! with dual `z ∈ K*` and Lagrangian term `zᵀ(Au − b)`; hence the multiplier
@@ -96,28 +88,9 @@
 //! `ClarabelOptions::fallback_tol` (default 1e-9) and polished again. The
 //! polished solution is the subproblem's optimum to ~1e-14 whatever the
 //! stage-1 tolerance, so the tolerance only trades interior-point
-//! iterations against how rough a start the polish gets. Interior-point
-//! iterations per update, averaged over the 200 updates of
-//! `designs/pinch.json` (n = 1200, m = 1), with every update polished at
-//! stage 1: 9.4 / 7.8 / 6.3 / 5.4 / 4.6 at tolerances
-//! 1e-4 / 1e-3 / 1e-2 / 3e-2 / 1e-1 (11.4 at 1e-4 before the scaling above;
-//! measured in an earlier version of the driver). With the final driver
-//! (session 3): 6.9 / 6.0 / 5.2 at 1e-2 / 3e-2 / 1e-1 on `pinch.json`,
-//! 5.4 / 6.0 / 4.8 on `tip.json` and 8.4 / 7.7 / 6.3 on `pinch-s08.json`,
-//! every update polished at stage 1 (largest subproblem KKT residual
-//! 9e-14), and 3–5 iterations on the `bench_mma` subproblems (4–6 at 1e-2),
-//! all polished. 1e-1 was the default from then to session 6: the stage-1
-//! answer only has to fix the active set, and the fallback keeps the result
-//! exact when it does not. Session 6, with `P = 0` (above), 1e-1 / 3e-1:
-//! 4.89 / 4.30 iterations on `pinch.json` (no fallback either way), 5.19 /
-//! 4.16 on `pinch-s08.json` (2 / 3 fallbacks in 200 updates) and 3.99 /
-//! 3.44 on `tip.json` (none). At 3e-1 Clarabel still takes the relative gap
-//! from 10²–10³ at its start down by three decades; session 4 declined 3e-1
-//! and 1 together, with the reason that at a gap of 1, or after two
-//! interior-point iterations, the polish rather than Clarabel does the
-//! solving. That holds for 1, which stays declined; 3e-1 is the default since
-//! session 6, because the update has to fall below a Newton iteration of the
-//! 4× mesh for issue 4's two targets to hold together (docs/performance.md).
+//! iterations against how rough a start the polish gets. A tolerance of 1
+//! would leave the solving to the polish alone, whose basin a start that
+//! rough can miss.
 //!
 //! # Screen for inactive constraints
 //!
@@ -129,27 +102,17 @@
 //! (`ClarabelWorkspace::screened` counts these; `ClarabelOptions::screen` turns the test
 //! off). The test costs one pass over the variables. Clarabel is slow on exactly these
 //! subproblems: its starting point gives every constraint a multiplier of order one, which
-//! must go to zero. On the 4× pinch mesh, with stage-1 tolerance 3e-1, such updates took 6–7
-//! interior-point iterations against 3–4 for those with an active constraint. The screen
-//! took 14 of 166 updates there (3.87 → 3.34 interior-point iterations per update), and 23
-//! of 168 on `designs/pinch.json` (4.10 → 3.32). `tests/mma_subproblem.rs` checks that its
-//! answers equal Clarabel's polished ones and that it passes on every subproblem whose
-//! constraints bind.
+//! must go to zero. `tests/mma_subproblem.rs` checks that the screened answers equal
+//! Clarabel's polished ones and that every subproblem whose constraints bind passes through.
 //!
 //! # Solver reuse
 //!
 //! The sparsity pattern depends only on `(n, m)`. With presolve off and
 //! structural zeros kept, `DefaultSolver::update_{P,q,A,b}` overwrite the
 //! values in place, which skips Clarabel's setup (copy, equilibration, KKT
-//! assembly, AMD ordering and symbolic factorisation). Measured with
-//! `examples/bench_mma.rs` (2 shared cores under load, process CPU time,
-//! m = 1): one MMA update takes 23 / 284 / 1718 ms with a fresh build and
-//! 16 / 215 / 1226 ms with reuse at n = 1e3 / 1e4 / 1e5. The time is
-//! Clarabel's interior-point iterations: per iteration one QDLDL
-//! factorisation of the (11n)-dimensional KKT matrix and three solves (about
-//! 45 % of the instructions, by callgrind), the step length, scaling and
-//! centring updates of the 2n cones (about 20 %), and vector work; data
-//! update, subproblem build and polish together take about 2 %.
+//! assembly, AMD ordering and symbolic factorisation); the time of an update is
+//! then Clarabel's interior-point iterations, each one QDLDL factorisation of
+//! the (11n)-dimensional KKT matrix and three solves (docs/performance.md).
 
 use super::subproblem::{MmaSubproblem, SubproblemSolution};
 use super::{ClarabelOptions, MmaMultipliers};
