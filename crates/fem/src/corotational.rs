@@ -167,7 +167,7 @@ impl CorotationalTriangle {
         want_tangent: bool,
     ) -> ElementResponse {
         let k = self.kinematics(x, r);
-        let kd = self.stiffness * k.d;
+        let kd = &self.stiffness * k.d;
         let (fbar, energy) = self.eigen.local_response(&k.d, &kd, s);
         let GlobalForce { fp, fe, force } = global_force(&k, &fbar);
         if !want_tangent {
@@ -184,7 +184,7 @@ impl CorotationalTriangle {
             let rows = k.h[i] * p.fixed_rows::<3>(6 * i + 3);
             bm.fixed_rows_mut::<3>(6 * i + 3).copy_from(&rows);
         }
-        let mut kl = bm.transpose() * (self.stiffness * bm);
+        let mut kl = bm.transpose() * (&self.stiffness * bm);
         // Pᵀ L H P
         let mut lb = Mat18::zeros();
         for i in 0..3 {
