@@ -48,6 +48,7 @@ impl<L: SparseSolver> Newton<L> {
         let mut energy = 0.0;
         let mut searching = false;
         let mut tangent_at_state = false;
+        let mut failure = None;
         while lambda < 1.0 - 1e-14 {
             let target = (lambda + dl).min(1.0);
             let mut trial = state.clone();
@@ -87,33 +88,23 @@ impl<L: SparseSolver> Newton<L> {
                 searching = false;
                 dl *= 0.5;
                 if dl < s.min_step {
-                    let mut eq = Equilibrium {
-                        state,
-                        load_factor: lambda,
-                        status: SolveStatus::Failed {
-                            last_load_factor: lambda,
-                            reason: format!(
-                                "Newton did not converge at load factor {target:.6} and the increment fell below min_step = {}",
-                                s.min_step
-                            ),
-                        },
-                        load_steps: steps,
-                        iterations,
-                        secant_steps: 0,
-                        coarse_iterations: 0,
-                        final_residual,
-                        energy,
-                        time_assembly: Duration::ZERO,
-                    };
-                    self.charge(&mut eq, before);
-                    return Ok(eq);
+                    failure = Some(SolveStatus::Failed {
+                        last_load_factor: lambda,
+                        reason: format!(
+                            "Newton did not converge at load factor {target:.6} and the increment fell below min_step = {}",
+                            s.min_step
+                        ),
+                    });
+                    break;
                 }
             }
         }
+        // a failed increment leaves the last converged state and its load factor
+        let load_factor = if failure.is_some() { lambda } else { 1.0 };
         let mut eq = Equilibrium {
             state,
-            load_factor: 1.0,
-            status: SolveStatus::Converged,
+            load_factor,
+            status: failure.unwrap_or(SolveStatus::Converged),
             load_steps: steps,
             iterations,
             secant_steps: 0,
