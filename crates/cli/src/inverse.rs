@@ -993,7 +993,7 @@ impl Refiner {
         let stopped_before_update = matches!(
             stop,
             lce_opt::driver::StopReason::Converged {
-                criterion: "distance to the target"
+                criterion: lce_opt::driver::Criterion::TargetDistance
             }
         );
         let best_iteration = best.unwrap_or(state.iteration + usize::from(!stopped_before_update));

@@ -57,6 +57,35 @@ pub struct IterationLog {
     pub update_s: f64,
 }
 
+/// Which test of [`StopReason::Converged`] stopped the loop.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Criterion {
+    /// A position target reached: |x_p − x*| / L below the tolerance (checked before the
+    /// update, so the last design evaluated is the one reported).
+    TargetDistance,
+    /// max |Δρ| of the last update below the tolerance.
+    DesignChange,
+    /// The relative objective change of the last iteration below the tolerance.
+    ObjectiveChange,
+}
+
+impl Criterion {
+    /// The words result.json's `stop` uses for it ("… below optimizer.tolerance").
+    pub fn text(self) -> &'static str {
+        match self {
+            Criterion::TargetDistance => "distance to the target",
+            Criterion::DesignChange => "design change",
+            Criterion::ObjectiveChange => "objective change",
+        }
+    }
+}
+
+impl std::fmt::Display for Criterion {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.text())
+    }
+}
+
 /// Why the loop stopped.
 #[derive(Debug, Clone, PartialEq)]
 pub enum StopReason {
@@ -64,7 +93,7 @@ pub enum StopReason {
     /// or (after at least `min_interval` iterations there) the design change or the relative
     /// objective change below the tolerance (`criterion` says which).
     Converged {
-        criterion: &'static str,
+        criterion: Criterion,
     },
     MaxIterations,
     /// The caller asked to stop (for a checkpoint to resume from).
@@ -318,7 +347,7 @@ pub fn optimise(
             let log = iteration_log(state, &ev, 0.0, f64::NAN, t0, t_eval, 0.0);
             on_iteration(&log, state);
             return Ok(StopReason::Converged {
-                criterion: "distance to the target",
+                criterion: Criterion::TargetDistance,
             });
         }
         // update
@@ -375,9 +404,9 @@ pub fn optimise(
         let log = iteration_log(state, &ev, change, kkt, t0, t_eval, update_s);
         let settled = final_beta && state.iterations_at_beta >= settings.continuation.min_interval;
         let criterion = if change < settings.tolerance {
-            Some("design change")
+            Some(Criterion::DesignChange)
         } else if rel_obj < settings.tolerance {
-            Some("objective change")
+            Some(Criterion::ObjectiveChange)
         } else {
             None
         };
