@@ -21,6 +21,7 @@ use crate::atomic;
 use crate::optimise::{self, OptimiseArgs};
 use crate::problem::{bad, failed, CommandError};
 use lce_designfile::{self as design, build};
+use lce_opt::objective::distance;
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -320,10 +321,6 @@ pub struct Unreachable {
     pub radius: f64,
 }
 
-fn dist3(a: [f64; 3], b: [f64; 3]) -> f64 {
-    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
-}
-
 /// Shortest path lengths from `from` to every node along the edges of the triangles
 /// (Dijkstra; unreached nodes get infinity).
 fn edge_path_lengths(mesh: &lce_fem::mesh::Mesh, from: usize) -> Vec<f64> {
@@ -348,7 +345,7 @@ fn edge_path_lengths(mesh: &lce_fem::mesh::Mesh, from: usize) -> Vec<f64> {
             continue;
         }
         for &b in &adj[a] {
-            let db = da + dist3(mesh.nodes[a], mesh.nodes[b]);
+            let db = da + distance(mesh.nodes[a], mesh.nodes[b]);
             if db < dist[b] {
                 dist[b] = db;
                 heap.push(Reverse((db.to_bits(), b)));
@@ -392,7 +389,7 @@ impl Reach {
         let worst = self
             .fixed
             .iter()
-            .map(|&(p, path, radius)| (p, path, radius, dist3(p, target)))
+            .map(|&(p, path, radius)| (p, path, radius, distance(p, target)))
             .filter(|&(_, _, radius, dist)| dist > radius * (1.0 + tol) + tol)
             .max_by(|a, b| (a.3 - a.2).total_cmp(&(b.3 - b.2)));
         match worst {
@@ -757,7 +754,7 @@ pub fn lookup(
             .map_err(failed)?;
         let wanted = p.wanted;
         let x = eq.state.positions[node];
-        let err = dist3([x[0], x[1], x[2]], wanted);
+        let err = distance([x[0], x[1], x[2]], wanted);
         let sub = dir.join(format!("lookup-{r:.4}"));
         std::fs::create_dir_all(&sub).map_err(failed)?;
         let energies = solver.shell.assembler.element_energies().to_vec();
@@ -899,7 +896,6 @@ struct Refined {
 struct Refiner {
     pb: lce_opt::problem::IlluminationProblem,
     settings: lce_opt::driver::DriverSettings,
-    beta: f64,
     node: usize,
     length: f64,
 }
@@ -940,13 +936,12 @@ impl Refiner {
             asy_init: REFINE_ASY_INIT,
             continuation: lce_opt::projection::Continuation {
                 beta_start: beta,
-                ..optimise::continuation(beta, iterations)
+                ..lce_opt::projection::Continuation::doubling(beta, iterations)
             },
         };
         Ok(Refiner {
             pb,
             settings,
-            beta,
             node,
             length: d.geometry.length_scale(),
         })
@@ -969,7 +964,7 @@ impl Refiner {
             target: wanted,
             length: self.length,
         };
-        let mut state = DriverState::new(start.to_vec(), self.beta);
+        let mut state = DriverState::at_start(start.to_vec(), &self.settings.continuation);
         if start_eq.status == lce_fem::solver::SolveStatus::Converged {
             state.warm_start = Some(start_eq.state.clone());
             state.prev_illumination = Some(start.to_vec());
@@ -1010,10 +1005,10 @@ impl Refiner {
         };
         let x = ev.equilibrium.state.positions[self.node];
         let reached = [x[0], x[1], x[2]];
-        let error = dist3(reached, wanted);
+        let error = distance(reached, wanted);
         let start_error = history
             .first()
-            .map(|l| self.length * l.objective.max(0.0).sqrt())
+            .map(|l| self.pb.objective.reported(l.objective))
             .unwrap_or(f64::NAN);
         let fraction = self.pb.fraction(&ev.illumination);
         std::fs::create_dir_all(dir).map_err(|e| failed(&e))?;

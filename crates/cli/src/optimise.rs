@@ -8,7 +8,7 @@ use anyhow::{anyhow, Context};
 use indicatif::{ProgressBar, ProgressStyle};
 use lce_fem::model::ShellState;
 use lce_opt::driver::{self, DriverSettings, DriverState, IterationLog, Method, StopReason};
-use lce_opt::projection::{Continuation, HeavisideProjection};
+use lce_opt::projection::Continuation;
 use lce_output::result::{
     self, MeshSummary, Optimised, PathResult, PathTargetShape, SolveFailure, Status, TargetRow,
     Timing,
@@ -18,21 +18,6 @@ use crate::checkpoint::{Checkpoint, FinishedTarget, PathProgress};
 use crate::problem::{failed, CommandError};
 use crate::{atomic, output};
 use lce_designfile::{self as design, build, problem, OptimizerMethod};
-
-/// Continuation schedule for a design: β = 1, 2, 4, … up to `beta_max`, at least 10 and at
-/// most max_iterations/(levels + 2) iterations per level, stepping early once the design
-/// change falls below 0.01.
-pub fn continuation(beta_max: f64, max_iterations: usize) -> Continuation {
-    let levels = beta_max.max(1.0).log2().ceil() as usize;
-    Continuation {
-        beta_start: 1.0,
-        beta_max,
-        factor: 2.0,
-        min_interval: 10,
-        change_tol: 1e-2,
-        max_interval: (max_iterations / (levels + 2)).max(10),
-    }
-}
 
 /// The driver settings `optimise` runs a design's `optimizer` block with (β continuation
 /// up to `beta_max`, Svanberg's initial asymptotes).
@@ -46,7 +31,7 @@ pub fn driver_settings(opt: &design::Optimizer, beta_max: f64) -> DriverSettings
         tolerance: opt.tolerance,
         move_limit: opt.move_limit,
         asy_init: 0.5,
-        continuation: continuation(beta_max, opt.max_iterations),
+        continuation: Continuation::doubling(beta_max, opt.max_iterations),
     }
 }
 
@@ -192,7 +177,10 @@ pub fn run(args: OptimiseArgs) -> Result<u8, CommandError> {
     }
     let (mut state, mut history) = match resumed {
         Some(ck) => (ck.state, ck.history),
-        None => (DriverState::new(vec![pb.fraction_max; n], 1.0), Vec::new()),
+        None => (
+            DriverState::at_start(vec![pb.fraction_max; n], &settings.continuation),
+            Vec::new(),
+        ),
     };
     resume_problem(&mut pb, &state, &history)?;
     if state.iteration > 0 {
@@ -431,7 +419,7 @@ fn resume_problem(
 ) -> Result<(), CommandError> {
     driver::restore_factorisation(pb, state).map_err(failed)?;
     if let Some(last) = history.last() {
-        pb.projection = HeavisideProjection::new(pb.projection.eta, last.beta).map_err(failed)?;
+        pb.set_beta(last.beta).map_err(failed)?;
     }
     Ok(())
 }
@@ -464,11 +452,12 @@ fn start_of_target(
     previous: Option<(&FinishedTarget, ShellState)>,
     n: usize,
     fraction_max: f64,
+    continuation: &Continuation,
 ) -> DriverState {
     match previous {
-        None => DriverState::new(vec![fraction_max; n], 1.0),
+        None => DriverState::at_start(vec![fraction_max; n], continuation),
         Some((f, ws)) => {
-            let mut s = DriverState::new(f.rho.clone(), 1.0);
+            let mut s = DriverState::at_start(f.rho.clone(), continuation);
             s.warm_start = Some(ws);
             s.prev_illumination = Some(f.illumination.clone());
             s
@@ -528,7 +517,7 @@ fn run_path(mut r: PathRun<'_>) -> Result<u8, CommandError> {
             }
             None => {
                 let prev = progress.finished.last().zip(previous_state.take());
-                let s = start_of_target(prev, n, r.pb.fraction_max);
+                let s = start_of_target(prev, n, r.pb.fraction_max, &r.settings.continuation);
                 // the Newton state a target starts with (the previous target's equilibrium
                 // tangent, no predictor memory), as a run resumed here rebuilds it
                 driver::restore_factorisation(r.pb, &s).map_err(failed)?;
@@ -575,9 +564,7 @@ fn run_path(mut r: PathRun<'_>) -> Result<u8, CommandError> {
             .with_context(|| format!("writing {}", sub.join("design.json").display()))
             .map_err(failed)?;
         let x = ev.equilibrium.state.positions[r.node];
-        let err =
-            ((x[0] - target[0]).powi(2) + (x[1] - target[1]).powi(2) + (x[2] - target[2]).powi(2))
-                .sqrt();
+        let err = lce_opt::objective::distance([x[0], x[1], x[2]], target);
         let change =
             anchor.map(|a| rho.iter().zip(a).map(|(a, b)| (a - b).abs()).sum::<f64>() / n as f64);
         let stop_text = interrupted.then(|| {
@@ -661,6 +648,7 @@ fn run_path(mut r: PathRun<'_>) -> Result<u8, CommandError> {
                     .map(|f| (f, ev.equilibrium.state.clone())),
                 n,
                 r.pb.fraction_max,
+                &r.settings.continuation,
             );
             checkpoint(&next, &[], &progress)?;
         }

@@ -12,7 +12,7 @@ use lce_fem::FemError;
 use crate::mma::{MmaSettings, MmaState};
 use crate::oc::{oc_update, OcSettings};
 use crate::problem::{DesignEvaluation, IlluminationProblem};
-use crate::projection::{Continuation, HeavisideProjection};
+use crate::projection::Continuation;
 use crate::OptError;
 
 /// Which update rule.
@@ -159,6 +159,12 @@ pub fn violation(problem: &IlluminationProblem, ev: &DesignEvaluation) -> f64 {
 }
 
 impl DriverState {
+    /// The state before the first iteration of a run with this continuation (β at its
+    /// `beta_start`).
+    pub fn at_start(rho0: Vec<f64>, continuation: &Continuation) -> Self {
+        Self::new(rho0, continuation.beta_start)
+    }
+
     pub fn new(rho0: Vec<f64>, beta_start: f64) -> Self {
         let n = rho0.len();
         DriverState {
@@ -297,7 +303,7 @@ pub fn optimise(
     mma.asy_init = settings.asy_init;
     while state.iteration < settings.max_iterations {
         let t0 = Instant::now();
-        problem.projection = HeavisideProjection::new(problem.projection.eta, state.beta)?;
+        problem.set_beta(state.beta)?;
         let ev = problem.evaluate(&state.rho, state.warm_start.as_ref())?;
         let t_eval = t0.elapsed().as_secs_f64();
         if let SolveStatus::Failed {

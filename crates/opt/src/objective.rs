@@ -69,9 +69,9 @@ impl Objective {
         }
     }
 
-    /// For a position objective, the distance to the target relative to L, √J (its minimum
-    /// 0 is known, so reaching it is a stopping criterion); None for objectives without a
-    /// known minimum.
+    /// For a position objective, the distance to the target relative to L,
+    /// |x_p − x*| / L = √J (its minimum 0 is known, so reaching it is a stopping criterion);
+    /// None for objectives without a known minimum.
     pub fn relative_distance(&self, value: f64) -> Option<f64> {
         match self {
             Objective::Position { .. } => Some(value.max(0.0).sqrt()),
@@ -79,11 +79,26 @@ impl Objective {
         }
     }
 
-    /// The quantity a user reads: the distance |x_p - target| or the mean displacement.
+    /// The quantity a user reads: the distance |x_p - target| = L √J or the mean
+    /// displacement.
     pub fn reported(&self, value: f64) -> f64 {
-        match self {
-            Objective::Position { length, .. } => value.max(0.0).sqrt() * length,
-            Objective::TipDisplacement { length, .. } => -value * length,
+        match self.relative_distance(value) {
+            Some(d) => d * self.length(),
+            None => -value * self.length(),
         }
     }
+
+    /// The length scale L the objective is made dimensionless with.
+    pub fn length(&self) -> f64 {
+        match self {
+            Objective::Position { length, .. } | Objective::TipDisplacement { length, .. } => {
+                *length
+            }
+        }
+    }
+}
+
+/// The distance |a − b| between two points, e.g. a probe's position and its target.
+pub fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
 }

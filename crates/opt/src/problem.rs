@@ -11,6 +11,7 @@ use lce_fem::FemError;
 use crate::filter::DensityFilter;
 use crate::objective::Objective;
 use crate::projection::HeavisideProjection;
+use crate::OptError;
 
 /// Everything an optimiser iteration needs from one design.
 #[derive(Debug, Clone)]
@@ -86,6 +87,14 @@ impl IlluminationProblem {
             non_discreteness_max: None,
             area_weight,
         }
+    }
+
+    /// Set the projection's sharpness β for the next evaluations (η stays); the driver's
+    /// continuation is the one caller that changes it during a run, a resumed run sets the
+    /// β of its last iteration.
+    pub fn set_beta(&mut self, beta: f64) -> Result<(), OptError> {
+        self.projection = HeavisideProjection::new(self.projection.eta, beta)?;
+        Ok(())
     }
 
     /// Physical illumination I = P(F(ρ)) and the filtered field F(ρ).

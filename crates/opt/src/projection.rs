@@ -69,10 +69,8 @@ impl HeavisideProjection {
             out.len(),
             "HeavisideProjection::project: length mismatch"
         );
-        let d = self.denom();
-        let t0 = (self.beta * self.eta).tanh();
         for (o, &xi) in out.iter_mut().zip(x) {
-            *o = (t0 + (self.beta * (xi - self.eta)).tanh()) / d;
+            *o = self.value(xi);
         }
     }
 
@@ -87,10 +85,8 @@ impl HeavisideProjection {
             out.len(),
             "HeavisideProjection::derivative: length mismatch"
         );
-        let d = self.denom();
         for (o, &xi) in out.iter_mut().zip(x) {
-            let t = (self.beta * (xi - self.eta)).tanh();
-            *o = self.beta * (1.0 - t * t) / d;
+            *o = self.slope(xi);
         }
     }
 }
@@ -131,6 +127,21 @@ impl Default for Continuation {
 }
 
 impl Continuation {
+    /// The schedule of a design's optimisation: β = 1, 2, 4, … up to `beta_max`, at least
+    /// 10 and at most max_iterations/(levels + 2) iterations per level (levels =
+    /// ⌈log₂ beta_max⌉), stepping early once the design change falls below 0.01.
+    pub fn doubling(beta_max: f64, max_iterations: usize) -> Continuation {
+        let levels = beta_max.max(1.0).log2().ceil() as usize;
+        Continuation {
+            beta_start: 1.0,
+            beta_max,
+            factor: 2.0,
+            min_interval: 10,
+            change_tol: 1e-2,
+            max_interval: (max_iterations / (levels + 2)).max(10),
+        }
+    }
+
     /// The next sharpness after `beta`: `Some(min(factor·beta, beta_max))`, or
     /// `None` when `beta` has already reached `beta_max` (continuation over).
     pub fn next_beta(&self, beta: f64) -> Option<f64> {
