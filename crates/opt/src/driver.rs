@@ -10,9 +10,10 @@ use lce_fem::solver::{PredictorMemory, SolveStatus};
 use lce_fem::FemError;
 
 use crate::mma::{MmaSettings, MmaState};
-use crate::oc::{oc_update, OcSettings};
+use crate::oc::OcSettings;
 use crate::problem::{DesignEvaluation, IlluminationProblem};
 use crate::projection::Continuation;
+use crate::update::{DesignUpdate, Mma, Oc, Responses};
 use crate::OptError;
 
 /// Which update rule.
@@ -241,24 +242,27 @@ fn mma_objective(problem: &IlluminationProblem, ev: &DesignEvaluation, s: f64) -
     }
 }
 
-/// The history line of the iteration just counted in `state`.
-fn iteration_log(
-    state: &DriverState,
+/// Count the iteration just done (its objective is the next one's reference) and return its
+/// history line; `change_kkt` = [design change, KKT residual].
+fn count_iteration(
+    state: &mut DriverState,
     ev: &DesignEvaluation,
-    change: f64,
-    kkt_residual: f64,
+    change_kkt: [f64; 2],
     t0: Instant,
     t_eval: f64,
     update_s: f64,
 ) -> IterationLog {
+    state.last_objective = Some(ev.objective);
+    state.iteration += 1;
+    state.iterations_at_beta += 1;
     IterationLog {
         iteration: state.iteration,
         objective: ev.objective,
         constraint: ev.constraint,
-        change,
+        change: change_kkt[0],
         non_discreteness: ev.non_discreteness,
         beta: state.beta,
-        kkt_residual,
+        kkt_residual: change_kkt[1],
         newton_iterations: ev.equilibrium.iterations,
         seconds: t0.elapsed().as_secs_f64(),
         fem_s: t_eval - ev.adjoint_s,
@@ -275,12 +279,63 @@ pub fn optimise(
     state: &mut DriverState,
     on_iteration: &mut dyn FnMut(&IterationLog, &DriverState) -> bool,
 ) -> Result<StopReason, DriverError> {
+    let mma = prepare(problem, settings, state)?;
+    while state.iteration < settings.max_iterations {
+        let t0 = Instant::now();
+        problem.set_beta(state.beta)?;
+        let ev = problem.evaluate(&state.rho, state.warm_start.as_ref())?;
+        let t_eval = t0.elapsed().as_secs_f64();
+        if let Some(stop) = solve_failure(&ev) {
+            return Ok(stop);
+        }
+        remember_equilibrium(problem, state, &ev);
+        let final_beta = settings.continuation.next_beta(state.beta).is_none();
+        let excess = violation(problem, &ev);
+        if final_beta {
+            keep_best(state, &ev, excess);
+        }
+        if final_beta && excess <= 0.0 && target_reached(problem, &ev, settings.tolerance) {
+            let log = count_iteration(state, &ev, [0.0, f64::NAN], t0, t_eval, 0.0);
+            on_iteration(&log, state);
+            let criterion = Criterion::TargetDistance;
+            return Ok(StopReason::Converged { criterion });
+        }
+        let t1 = Instant::now();
+        let old = state.rho.clone();
+        let responses = responses(problem, &ev, state.objective_scale, final_beta);
+        let step = rule(settings, &mut state.mma, &mma).update(&mut state.rho, &responses)?;
+        let update_s = t1.elapsed().as_secs_f64();
+        let change = max_change(&state.rho, &old);
+        let rel_obj = relative_objective_change(state, ev.objective);
+        let log = count_iteration(
+            state,
+            &ev,
+            [change, step.kkt_residual],
+            t0,
+            t_eval,
+            update_s,
+        );
+        let settled = final_beta && state.iterations_at_beta >= settings.continuation.min_interval;
+        if let (true, Some(criterion)) = (settled, converged(change, rel_obj, settings)) {
+            on_iteration(&log, state);
+            return Ok(StopReason::Converged { criterion });
+        }
+        raise_beta(settings, state, change);
+        if !on_iteration(&log, state) {
+            return Ok(StopReason::Interrupted);
+        }
+    }
+    Ok(StopReason::MaxIterations)
+}
+
+/// Check the state against the problem (a fresh state gets one MMA row per constraint: the
+/// area fraction and, if bounded, the non-discreteness) and return MMA's settings.
+fn prepare(
+    problem: &IlluminationProblem,
+    settings: &DriverSettings,
+    state: &mut DriverState,
+) -> Result<MmaSettings, DriverError> {
     let n = state.rho.len();
-    let (xmin, xmax) = (vec![0.0; n], vec![1.0; n]);
-    let oc = OcSettings {
-        move_limit: settings.move_limit,
-        ..Default::default()
-    };
     let m = 1 + problem.non_discreteness_max.is_some() as usize;
     if state.mma.m != m {
         if state.mma.iteration > 0 {
@@ -301,139 +356,157 @@ pub fn optimise(
     let mut mma = MmaSettings::new(m);
     mma.move_limit = settings.move_limit;
     mma.asy_init = settings.asy_init;
-    while state.iteration < settings.max_iterations {
-        let t0 = Instant::now();
-        problem.set_beta(state.beta)?;
-        let ev = problem.evaluate(&state.rho, state.warm_start.as_ref())?;
-        let t_eval = t0.elapsed().as_secs_f64();
-        if let SolveStatus::Failed {
+    Ok(mma)
+}
+
+/// The update rule of `settings.method`.
+fn rule<'a>(
+    settings: &DriverSettings,
+    state: &'a mut MmaState,
+    mma: &'a MmaSettings,
+) -> Box<dyn DesignUpdate + 'a> {
+    match settings.method {
+        Method::Mma => Box::new(Mma {
+            state,
+            settings: mma,
+        }),
+        Method::Oc => Box::new(Oc {
+            settings: OcSettings {
+                move_limit: settings.move_limit,
+                ..Default::default()
+            },
+        }),
+    }
+}
+
+/// The stop of a design whose equilibrium failed, None if it converged.
+fn solve_failure(ev: &DesignEvaluation) -> Option<StopReason> {
+    match &ev.equilibrium.status {
+        SolveStatus::Failed {
             last_load_factor,
             reason,
-        } = &ev.equilibrium.status
-        {
-            return Ok(StopReason::SolveFailed {
-                last_load_factor: *last_load_factor,
-                message: reason.clone(),
-            });
-        }
-        state.warm_start = Some(ev.equilibrium.state.clone());
-        state.prev_illumination = Some(ev.illumination.clone());
-        state.predictor_memory = problem.solver.newton.predictor_memory.clone();
-        if state.objective_scale == 0.0 {
-            state.objective_scale = ev.objective.abs().max(1e-12) / 10.0;
-        }
-        let final_beta = settings.continuation.next_beta(state.beta).is_none();
-        let excess = violation(problem, &ev);
-        if final_beta
-            && ev.objective.is_finite()
-            && state
-                .best
-                .as_ref()
-                .is_none_or(|b| !b.better_than(ev.objective, excess))
-        {
-            state.best = Some(BestDesign {
-                iteration: state.iteration + 1,
-                rho: state.rho.clone(),
-                objective: ev.objective,
-                violation: excess,
-            });
-        }
-        // a position target reached within tolerance × L by a feasible design at the final β
-        // (not with a transition penalty, whose minimum is unknown): stop before updating
-        let feasible = excess <= 0.0;
-        let reached = problem.transition.is_none()
-            && problem
-                .objective
-                .relative_distance(ev.objective)
-                .is_some_and(|d| d < settings.tolerance);
-        if final_beta && feasible && reached {
-            state.last_objective = Some(ev.objective);
-            state.iteration += 1;
-            state.iterations_at_beta += 1;
-            let log = iteration_log(state, &ev, 0.0, f64::NAN, t0, t_eval, 0.0);
-            on_iteration(&log, state);
-            return Ok(StopReason::Converged {
-                criterion: Criterion::TargetDistance,
-            });
-        }
-        // update
-        let t1 = Instant::now();
-        let old = state.rho.clone();
-        let s = state.objective_scale;
-        let (f0, df0) = mma_objective(problem, &ev, s);
-        let fmax = problem.fraction_max;
-        let mut g = vec![ev.constraint / fmax];
-        let mut dg: Vec<f64> = ev.constraint_gradient.iter().map(|g| g / fmax).collect();
-        if let Some(nd_max) = problem.non_discreteness_max {
-            // ND/ND_max − 1 ≤ 0, switched on at the final β (before it the projection cannot
-            // make the filtered field discrete; the row stays, inactive, to keep m fixed)
-            if final_beta {
-                g.push(ev.non_discreteness / nd_max - 1.0);
-                dg.extend(ev.non_discreteness_gradient.iter().map(|d| d / nd_max));
-            } else {
-                g.push(-1.0);
-                dg.extend(std::iter::repeat_n(0.0, n));
-            }
-        }
-        let kkt = match settings.method {
-            Method::Mma => {
-                let step =
-                    state
-                        .mma
-                        .update(&mma, &mut state.rho, &xmin, &xmax, f0, &df0, &g, &dg)?;
-                step.kkt_residual
-            }
-            Method::Oc => {
-                // linearised constraint Σ dg_e ρ_e ≤ Σ dg_e ρ_e,k - g_k
-                let v = dg.clone();
-                let limit = v.iter().zip(&state.rho).map(|(a, b)| a * b).sum::<f64>() - g[0];
-                oc_update(&oc, &mut state.rho, &xmin, &xmax, &df0, &v, limit)?;
-                f64::NAN
-            }
-        };
-        let update_s = t1.elapsed().as_secs_f64();
-        let change = state
-            .rho
-            .iter()
-            .zip(&old)
-            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-        // relative objective change, floored at 1e-6 of the initial objective (10 × the
-        // scale) so that an objective tending to zero (a reachable target) can still stop
-        let floor = 1e-6 * 10.0 * state.objective_scale;
-        let rel_obj = state
-            .last_objective
-            .map(|j| (ev.objective - j).abs() / j.abs().max(floor))
-            .unwrap_or(f64::INFINITY);
-        state.last_objective = Some(ev.objective);
-        state.iteration += 1;
-        state.iterations_at_beta += 1;
-        let log = iteration_log(state, &ev, change, kkt, t0, t_eval, update_s);
-        let settled = final_beta && state.iterations_at_beta >= settings.continuation.min_interval;
-        let criterion = if change < settings.tolerance {
-            Some(Criterion::DesignChange)
-        } else if rel_obj < settings.tolerance {
-            Some(Criterion::ObjectiveChange)
+        } => Some(StopReason::SolveFailed {
+            last_load_factor: *last_load_factor,
+            message: reason.clone(),
+        }),
+        _ => None,
+    }
+}
+
+/// Keep the equilibrium (and the Newton solver's memory) the next design starts from, and
+/// fix the objective scale at the first iteration.
+fn remember_equilibrium(
+    problem: &IlluminationProblem,
+    state: &mut DriverState,
+    ev: &DesignEvaluation,
+) {
+    state.warm_start = Some(ev.equilibrium.state.clone());
+    state.prev_illumination = Some(ev.illumination.clone());
+    state.predictor_memory = problem.solver.newton.predictor_memory.clone();
+    if state.objective_scale == 0.0 {
+        state.objective_scale = ev.objective.abs().max(1e-12) / 10.0;
+    }
+}
+
+/// Keep the design just evaluated if it beats the best one so far (`BestDesign::better_than`).
+fn keep_best(state: &mut DriverState, ev: &DesignEvaluation, excess: f64) {
+    if ev.objective.is_finite()
+        && state
+            .best
+            .as_ref()
+            .is_none_or(|b| !b.better_than(ev.objective, excess))
+    {
+        state.best = Some(BestDesign {
+            iteration: state.iteration + 1,
+            rho: state.rho.clone(),
+            objective: ev.objective,
+            violation: excess,
+        });
+    }
+}
+
+/// A position target reached within tolerance × L (not with a transition penalty, whose
+/// minimum is unknown): the loop stops before updating.
+fn target_reached(problem: &IlluminationProblem, ev: &DesignEvaluation, tolerance: f64) -> bool {
+    problem.transition.is_none()
+        && problem
+            .objective
+            .relative_distance(ev.objective)
+            .is_some_and(|d| d < tolerance)
+}
+
+/// The responses the update sees: the scaled objective (`mma_objective`), the area constraint
+/// g/S and, with a non-discreteness bound, ND/ND_max − 1 ≤ 0, switched on at the final β
+/// (before it the projection cannot make the filtered field discrete; the row stays,
+/// inactive, to keep m fixed).
+fn responses(
+    problem: &IlluminationProblem,
+    ev: &DesignEvaluation,
+    scale: f64,
+    final_beta: bool,
+) -> Responses {
+    let n = ev.objective_gradient.len();
+    let (objective, objective_gradient) = mma_objective(problem, ev, scale);
+    let fmax = problem.fraction_max;
+    let mut constraints = vec![ev.constraint / fmax];
+    let mut dg: Vec<f64> = ev.constraint_gradient.iter().map(|g| g / fmax).collect();
+    if let Some(nd_max) = problem.non_discreteness_max {
+        if final_beta {
+            constraints.push(ev.non_discreteness / nd_max - 1.0);
+            dg.extend(ev.non_discreteness_gradient.iter().map(|d| d / nd_max));
         } else {
-            None
-        };
-        if let (true, Some(criterion)) = (settled, criterion) {
-            on_iteration(&log, state);
-            return Ok(StopReason::Converged { criterion });
-        }
-        if settings
-            .continuation
-            .should_raise(state.iterations_at_beta, change)
-        {
-            if let Some(b) = settings.continuation.next_beta(state.beta) {
-                state.beta = b;
-                state.iterations_at_beta = 0;
-            }
-        }
-        if !on_iteration(&log, state) {
-            return Ok(StopReason::Interrupted);
+            constraints.push(-1.0);
+            dg.extend(std::iter::repeat_n(0.0, n));
         }
     }
-    Ok(StopReason::MaxIterations)
+    Responses {
+        objective,
+        objective_gradient,
+        constraints,
+        constraint_gradients: dg,
+    }
+}
+
+/// max_e |ρ_e − ρ_old,e|.
+fn max_change(rho: &[f64], old: &[f64]) -> f64 {
+    rho.iter()
+        .zip(old)
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
+}
+
+/// The relative objective change against the last iteration, floored at 1e-6 of the initial
+/// objective (10 × the scale) so that an objective tending to zero (a reachable target) can
+/// still stop; infinite at the first iteration.
+fn relative_objective_change(state: &DriverState, objective: f64) -> f64 {
+    let floor = 1e-6 * 10.0 * state.objective_scale;
+    state
+        .last_objective
+        .map(|j| (objective - j).abs() / j.abs().max(floor))
+        .unwrap_or(f64::INFINITY)
+}
+
+/// Which change fell below the tolerance, the design's first.
+fn converged(change: f64, rel_obj: f64, settings: &DriverSettings) -> Option<Criterion> {
+    if change < settings.tolerance {
+        Some(Criterion::DesignChange)
+    } else if rel_obj < settings.tolerance {
+        Some(Criterion::ObjectiveChange)
+    } else {
+        None
+    }
+}
+
+/// The β continuation: raise β when the continuation says the design has settled at this β.
+fn raise_beta(settings: &DriverSettings, state: &mut DriverState, change: f64) {
+    if settings
+        .continuation
+        .should_raise(state.iterations_at_beta, change)
+    {
+        if let Some(b) = settings.continuation.next_beta(state.beta) {
+            state.beta = b;
+            state.iterations_at_beta = 0;
+        }
+    }
 }
 
 #[cfg(test)]

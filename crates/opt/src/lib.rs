@@ -9,6 +9,10 @@
 //!   coefficient rules of Svanberg's 2007 note) whose convex subproblem is solved
 //!   as a second-order cone program by Clarabel.
 //! * [`oc`]: optimality-criteria update for a single linear resource constraint.
+//! * [`update`]: the [`update::DesignUpdate`] trait both implement, fed with
+//!   [`update::Responses`].
+//! * [`driver`]: the optimisation loop with β continuation, best-design keeping and the
+//!   stop tests.
 //! * [`objective`]: position and tip-displacement objectives of the equilibrium state.
 //! * [`problem`]: ρ → filter → projection → illumination → equilibrium → objective and area
 //!   constraint, with adjoint gradients.
@@ -25,6 +29,7 @@ pub mod objective;
 pub mod oc;
 pub mod problem;
 pub mod projection;
+pub mod update;
 
 mod error;
 pub use error::OptError;
