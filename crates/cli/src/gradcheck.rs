@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use lce_fem::solver::SolveStatus;
+use lce_opt::gradcheck::check_gradients;
 use rand::seq::index::sample;
 use rand::{Rng, SeedableRng};
 use serde_json::json;
@@ -33,68 +33,28 @@ pub fn run(
     let n = pb.model.n_cells();
     let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
     let rho: Vec<f64> = (0..n).map(|_| rng.random_range(0.3..0.7)).collect();
-    let base = pb.evaluate(&rho, None).map_err(failed)?;
-    if base.equilibrium.status != SolveStatus::Converged {
-        return Err(failed(
-            "the equilibrium of the random design did not converge",
-        ));
-    }
-    let state = base.equilibrium.state.clone();
-    let gmax = base
-        .objective_gradient
-        .iter()
-        .fold(0.0f64, |m, v| m.max(v.abs()));
-    let cmax = base
-        .constraint_gradient
-        .iter()
-        .fold(0.0f64, |m, v| m.max(v.abs()));
-    let ndmax = base
-        .non_discreteness_gradient
-        .iter()
-        .fold(0.0f64, |m, v| m.max(v.abs()));
+    // the random elements depend on the generator only, not on the evaluation
     let picks = sample(&mut rng, n, samples.min(n)).into_vec();
-    let (mut obj_err, mut con_err, mut nd_err) = (0.0f64, 0.0f64, 0.0f64);
-    let mut rows = Vec::new();
-    for &e in &picks {
-        let mut vals = [(0.0, 0.0, 0.0); 2];
-        for (k, sgn) in [1.0, -1.0].into_iter().enumerate() {
-            let mut r = rho.clone();
-            r[e] += sgn * step;
-            let ev = pb.evaluate(&r, Some(&state)).map_err(failed)?;
-            if ev.equilibrium.status != SolveStatus::Converged {
-                return Err(failed(format!(
-                    "the perturbed equilibrium at element {e} did not converge"
-                )));
-            }
-            vals[k] = (ev.objective, ev.constraint, ev.non_discreteness);
-        }
-        let fd_obj = (vals[0].0 - vals[1].0) / (2.0 * step);
-        let fd_con = (vals[0].1 - vals[1].1) / (2.0 * step);
-        let fd_nd = (vals[0].2 - vals[1].2) / (2.0 * step);
-        let (ga, gc) = (base.objective_gradient[e], base.constraint_gradient[e]);
-        let gn = base.non_discreteness_gradient[e];
-        if gn.abs() > 1e-3 * ndmax {
-            nd_err = nd_err.max((fd_nd - gn).abs() / gn.abs());
-        }
-        if ga.abs() > 1e-3 * gmax {
-            obj_err = obj_err.max((fd_obj - ga).abs() / ga.abs());
-        }
-        if gc.abs() > 1e-3 * cmax {
-            con_err = con_err.max((fd_con - gc).abs() / gc.abs());
-        }
-        rows.push(json!({"element": e, "adjoint": ga, "finite_difference": fd_obj, "constraint_adjoint": gc, "constraint_finite_difference": fd_con,
-                         "non_discreteness_gradient": gn, "non_discreteness_finite_difference": fd_nd}));
-    }
+    let check = check_gradients(&mut pb, &rho, &picks, step).map_err(failed)?;
+    let rows: Vec<_> = check
+        .elements
+        .iter()
+        .map(|c| {
+            json!({"element": c.element, "adjoint": c.objective_adjoint, "finite_difference": c.objective_fd,
+                   "constraint_adjoint": c.constraint_adjoint, "constraint_finite_difference": c.constraint_fd,
+                   "non_discreteness_gradient": c.non_discreteness_adjoint, "non_discreteness_finite_difference": c.non_discreteness_fd})
+        })
+        .collect();
     let line = json!({
-        "max_rel_error": obj_err.max(con_err).max(nd_err),
-        "objective_max_rel_error": obj_err,
-        "constraint_max_rel_error": con_err,
-        "non_discreteness_max_rel_error": nd_err,
+        "max_rel_error": check.max_rel_error(),
+        "objective_max_rel_error": check.objective_max_rel_error,
+        "constraint_max_rel_error": check.constraint_max_rel_error,
+        "non_discreteness_max_rel_error": check.non_discreteness_max_rel_error,
         "samples": picks.len(),
         "step": step,
         "beta": beta,
         "seed": seed,
-        "objective": base.objective,
+        "objective": check.objective,
         "components": rows,
     });
     println!("{line}");

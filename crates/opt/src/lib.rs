@@ -13,6 +13,8 @@
 //!   [`update::Responses`].
 //! * [`driver`]: the optimisation loop with β continuation, best-design keeping and the
 //!   stop tests.
+//! * [`gradcheck`]: adjoint gradients against central finite differences.
+//! * [`inverse`]: inverse design from a sweep: polynomial fit, pattern translation, reach.
 //! * [`objective`]: position and tip-displacement objectives of the equilibrium state.
 //! * [`problem`]: ρ → filter → projection → illumination → equilibrium → objective and area
 //!   constraint, with adjoint gradients.
@@ -24,6 +26,8 @@
 
 pub mod driver;
 pub mod filter;
+pub mod gradcheck;
+pub mod inverse;
 pub mod mma;
 pub mod objective;
 pub mod oc;
