@@ -1,5 +1,5 @@
 //! `lce-design gradcheck`: the adjoint gradient of a design's objective and area constraint
-//! against central finite differences at random elements of a random design (SPEC §5).
+//! against central finite differences at random elements of a random design (docs/theory.md §8).
 
 use std::path::Path;
 

@@ -1,4 +1,4 @@
-//! The optimisation loop (SPEC §2), readable in one screen like top88's:
+//! The optimisation loop (docs/theory.md §9), readable in one screen like top88's:
 //! ρ → filter → projection → equilibrium → objective and constraint → adjoint → MMA or OC
 //! update → log, with β continuation, stopping on design and objective change or the
 //! iteration limit.
@@ -507,6 +507,26 @@ fn raise_beta(settings: &DriverSettings, state: &mut DriverState, change: f64) {
             state.iterations_at_beta = 0;
         }
     }
+}
+
+/// The design a run reports: the one after the last update, unless the loop evaluated a
+/// better one at the final β (`DriverState::best`; MMA is not monotone near a reached
+/// target). Returns its evaluation, its design variables and, if it is the kept best design,
+/// the iteration that evaluated it.
+pub fn reported_design(
+    problem: &mut IlluminationProblem,
+    state: &DriverState,
+) -> Result<(DesignEvaluation, Vec<f64>, Option<usize>), DriverError> {
+    let ev = problem.evaluate(&state.rho, state.warm_start.as_ref())?;
+    if let Some(best) = &state.best {
+        let solved = ev.equilibrium.status == SolveStatus::Converged;
+        if !solved || best.better_than(ev.objective, violation(problem, &ev)) {
+            let from = ev.equilibrium.state.clone();
+            let ev = problem.evaluate(&best.rho, Some(&from))?;
+            return Ok((ev, best.rho.clone(), Some(best.iteration)));
+        }
+    }
+    Ok((ev, state.rho.clone(), None))
 }
 
 #[cfg(test)]

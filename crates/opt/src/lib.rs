@@ -16,6 +16,7 @@
 //! * [`gradcheck`]: adjoint gradients against central finite differences.
 //! * [`inverse`]: inverse design from a sweep: polynomial fit, pattern translation, reach.
 //! * [`objective`]: position and tip-displacement objectives of the equilibrium state.
+//! * [`path`]: the per-target start, objective and transition penalty of path tracing.
 //! * [`problem`]: ρ → filter → projection → illumination → equilibrium → objective and area
 //!   constraint, with adjoint gradients.
 //!
@@ -31,6 +32,7 @@ pub mod inverse;
 pub mod mma;
 pub mod objective;
 pub mod oc;
+pub mod path;
 pub mod problem;
 pub mod projection;
 pub mod update;

@@ -119,7 +119,7 @@ impl Refiner {
         })
         .map_err(|e| failed(&e))?;
         let (ev, _, best) =
-            optimise::reported_design(&mut self.pb, &state).map_err(|e| failed(&e.error))?;
+            driver::reported_design(&mut self.pb, &state).map_err(|e| failed(&e))?;
         // the reported design is the kept best one, or else the last design: after the last
         // update (iteration + 1), unless the run stopped on the target distance, which stops
         // before updating, so that its last design is the one iteration `state.iteration`

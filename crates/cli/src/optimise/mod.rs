@@ -229,7 +229,7 @@ pub fn run(args: OptimiseArgs) -> Result<u8, CommandError> {
     if let Some(e) = checkpoint_error {
         return Err(failed(format!("cannot write the checkpoint: {e:#}")));
     }
-    let (final_ev, _, best_iteration) = reported_design(&mut pb, &state)?;
+    let (final_ev, _, best_iteration) = driver::reported_design(&mut pb, &state).map_err(failed)?;
     let energies = pb.solver.shell.assembler.element_energies().to_vec();
     let (status, code) = status_of(&stop);
     let sum = |f: fn(&IterationLog) -> f64| history.iter().map(f).sum::<f64>();
@@ -357,28 +357,6 @@ pub fn write_history(history: &[IterationLog], dir: &Path) -> anyhow::Result<()>
         ],
     )?;
     Ok(())
-}
-
-/// The design a run reports: the one after the last update, unless the loop evaluated a
-/// better one at the final β (`DriverState::best`; MMA is not monotone near a reached
-/// target). Returns its evaluation, its design variables and, if it is the kept best design,
-/// the iteration that evaluated it.
-pub(crate) fn reported_design(
-    pb: &mut lce_opt::problem::IlluminationProblem,
-    state: &DriverState,
-) -> Result<(lce_opt::problem::DesignEvaluation, Vec<f64>, Option<usize>), CommandError> {
-    let ev = pb
-        .evaluate(&state.rho, state.warm_start.as_ref())
-        .map_err(failed)?;
-    if let Some(best) = &state.best {
-        let solved = ev.equilibrium.status == lce_fem::solver::SolveStatus::Converged;
-        if !solved || best.better_than(ev.objective, driver::violation(pb, &ev)) {
-            let from = ev.equilibrium.state.clone();
-            let ev = pb.evaluate(&best.rho, Some(&from)).map_err(failed)?;
-            return Ok((ev, best.rho.clone(), Some(best.iteration)));
-        }
-    }
-    Ok((ev, state.rho.clone(), None))
 }
 
 /// `optimise DESIGN.json --resume DIR`: the checkpoint must belong to that design (same JSON

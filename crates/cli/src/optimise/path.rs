@@ -1,4 +1,5 @@
-//! Path tracing (docs/theory.md §2): one optimised pattern per target of a path objective.
+//! `optimise` with a path objective: one optimised pattern per target ([`lce_opt::path`]),
+//! with checkpoints across the targets and the per-target and path outputs.
 
 use std::path::Path;
 use std::time::Instant;
@@ -6,14 +7,12 @@ use std::time::Instant;
 use anyhow::Context;
 use lce_fem::model::ShellState;
 use lce_opt::driver::{self, DriverSettings, DriverState, IterationLog, StopReason};
-use lce_opt::projection::Continuation;
+use lce_opt::path::{aim_at_target, pattern_change, start_of_target, Previous};
 use lce_output::result::{
     self, MeshSummary, Optimised, PathResult, PathTargetShape, Status, TargetRow, Timing,
 };
 
-use super::{
-    progress_line, reported_design, resume_problem, status_of, write_history, write_pattern,
-};
+use super::{progress_line, resume_problem, status_of, write_history, write_pattern};
 use crate::checkpoint::{Checkpoint, FinishedTarget, PathProgress};
 use crate::output;
 use crate::problem::{failed, CommandError};
@@ -40,29 +39,8 @@ pub(super) struct PathRun<'a> {
     pub(super) quiet: bool,
 }
 
-/// The driver state a target starts from: the previous target's design and equilibrium
-/// (the β continuation restarts at 1: at the final β a discrete pattern has vanishing
-/// projection slopes and could not move), or the uniform design for the first target.
-fn start_of_target(
-    previous: Option<(&FinishedTarget, ShellState)>,
-    n: usize,
-    fraction_max: f64,
-    continuation: &Continuation,
-) -> DriverState {
-    match previous {
-        None => DriverState::at_start(vec![fraction_max; n], continuation),
-        Some((f, ws)) => {
-            let mut s = DriverState::at_start(f.rho.clone(), continuation);
-            s.warm_start = Some(ws);
-            s.prev_illumination = Some(f.illumination.clone());
-            s
-        }
-    }
-}
-
-/// Path tracing (SPEC §2): one pattern per target, pattern k warm-started from pattern k−1
-/// (its design and its equilibrium; the β continuation restarts), with the transition penalty
-/// γ Σ_e (ρ_e − ρ_{k−1,e})² added to the position objective of target k.
+/// Path tracing (docs/design-files.md, "The optimisation problem"): one pattern per target,
+/// each started and aimed by [`lce_opt::path`].
 ///
 /// Checkpoints (`--checkpoint-every N`, `--stop-after K`) count iterations over the whole
 /// path: N and K refer to the sum of the iterations of the finished targets and of the
@@ -100,11 +78,6 @@ pub(super) fn run_path(mut r: PathRun<'_>) -> Result<u8, CommandError> {
     while progress.target < n_targets {
         let k = progress.target;
         let target = r.targets[k];
-        r.pb.objective = lce_opt::objective::Objective::Position {
-            node: r.node,
-            target,
-            length,
-        };
         let (mut state, mut history) = match resumed.take() {
             Some((s, h)) => {
                 resume_problem(r.pb, &s, &h)?;
@@ -112,18 +85,20 @@ pub(super) fn run_path(mut r: PathRun<'_>) -> Result<u8, CommandError> {
             }
             None => {
                 let prev = progress.finished.last().zip(previous_state.take());
-                let s = start_of_target(prev, n, r.pb.fraction_max, &r.settings.continuation);
+                let s = start_of_target(
+                    prev.map(|(f, ws)| previous(f, ws)),
+                    n,
+                    r.pb.fraction_max,
+                    &r.settings.continuation,
+                );
                 // the Newton state a target starts with (the previous target's equilibrium
                 // tangent, no predictor memory), as a run resumed here rebuilds it
                 driver::restore_factorisation(r.pb, &s).map_err(failed)?;
                 (s, Vec::new())
             }
         };
-        let anchor = progress.finished.last().map(|f| &f.rho);
-        r.pb.transition = match (anchor, r.gamma > 0.0) {
-            (Some(rho), true) => Some((rho.clone(), r.gamma)),
-            _ => None,
-        };
+        let anchor = progress.finished.last().map(|f| f.rho.as_slice());
+        aim_at_target(r.pb, r.node, target, length, anchor, r.gamma);
         let before = progress.iterations_done();
         let mut checkpoint_error = None;
         let stop = driver::optimise(r.pb, r.settings, &mut state, &mut |log, st| {
@@ -149,7 +124,7 @@ pub(super) fn run_path(mut r: PathRun<'_>) -> Result<u8, CommandError> {
         }
         let interrupted = stop == StopReason::Interrupted;
         let total = before + state.iteration;
-        let (ev, rho, best_iteration) = reported_design(r.pb, &state)?;
+        let (ev, rho, best_iteration) = driver::reported_design(r.pb, &state).map_err(failed)?;
         let energies = r.pb.solver.shell.assembler.element_energies().to_vec();
         let (status, _) = status_of(&stop);
         let folder = format!("target-{:02}", k + 1);
@@ -160,8 +135,7 @@ pub(super) fn run_path(mut r: PathRun<'_>) -> Result<u8, CommandError> {
             .map_err(failed)?;
         let x = ev.equilibrium.state.positions[r.node];
         let err = lce_opt::objective::distance([x[0], x[1], x[2]], target);
-        let change =
-            anchor.map(|a| rho.iter().zip(a).map(|(a, b)| (a - b).abs()).sum::<f64>() / n as f64);
+        let change = anchor.map(|a| pattern_change(&rho, a));
         let stop_text = interrupted.then(|| {
             format!(
                 "stopped after {total} iterations of the path (--stop-after), in target {} of {n_targets}; {resume_hint}",
@@ -240,7 +214,7 @@ pub(super) fn run_path(mut r: PathRun<'_>) -> Result<u8, CommandError> {
                 progress
                     .finished
                     .last()
-                    .map(|f| (f, ev.equilibrium.state.clone())),
+                    .map(|f| previous(f, ev.equilibrium.state.clone())),
                 n,
                 r.pb.fraction_max,
                 &r.settings.continuation,
@@ -257,6 +231,15 @@ pub(super) fn run_path(mut r: PathRun<'_>) -> Result<u8, CommandError> {
         previous_state = Some(ev.equilibrium.state);
     }
     write_path_outputs(&r, &progress.finished, None)
+}
+
+/// A finished target as the next one starts from it.
+fn previous(f: &FinishedTarget, equilibrium: ShellState) -> Previous<'_> {
+    Previous {
+        rho: &f.rho,
+        illumination: &f.illumination,
+        equilibrium,
+    }
 }
 
 /// The top-level outputs of a path run from its finished targets: result.json (`targets`,
