@@ -9,7 +9,14 @@
 //!   coefficient rules of Svanberg's 2007 note) whose convex subproblem is solved
 //!   as a second-order cone program by Clarabel.
 //! * [`oc`]: optimality-criteria update for a single linear resource constraint.
+//! * [`update`]: the [`update::DesignUpdate`] trait both implement, fed with
+//!   [`update::Responses`].
+//! * [`driver`]: the optimisation loop with β continuation, best-design keeping and the
+//!   stop tests.
+//! * [`gradcheck`]: adjoint gradients against central finite differences.
+//! * [`inverse`]: inverse design from a sweep: polynomial fit, pattern translation, reach.
 //! * [`objective`]: position and tip-displacement objectives of the equilibrium state.
+//! * [`path`]: the per-target start, objective and transition penalty of path tracing.
 //! * [`problem`]: ρ → filter → projection → illumination → equilibrium → objective and area
 //!   constraint, with adjoint gradients.
 //!
@@ -20,11 +27,15 @@
 
 pub mod driver;
 pub mod filter;
+pub mod gradcheck;
+pub mod inverse;
 pub mod mma;
 pub mod objective;
 pub mod oc;
+pub mod path;
 pub mod problem;
 pub mod projection;
+pub mod update;
 
 mod error;
 pub use error::OptError;

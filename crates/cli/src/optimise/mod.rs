@@ -6,33 +6,18 @@ use std::time::Instant;
 
 use anyhow::{anyhow, Context};
 use indicatif::{ProgressBar, ProgressStyle};
-use lce_fem::model::ShellState;
 use lce_opt::driver::{self, DriverSettings, DriverState, IterationLog, Method, StopReason};
-use lce_opt::projection::{Continuation, HeavisideProjection};
-use lce_output::result::{
-    self, MeshSummary, Optimised, PathResult, PathTargetShape, SolveFailure, Status, TargetRow,
-    Timing,
-};
+use lce_opt::projection::Continuation;
+use lce_output::result::{Optimised, SolveFailure, Status, Timing};
 
-use crate::checkpoint::{Checkpoint, FinishedTarget, PathProgress};
+mod path;
+
+use path::{run_path, PathRun};
+
+use crate::checkpoint::Checkpoint;
 use crate::problem::{failed, CommandError};
 use crate::{atomic, output};
 use lce_designfile::{self as design, build, problem, OptimizerMethod};
-
-/// Continuation schedule for a design: β = 1, 2, 4, … up to `beta_max`, at least 10 and at
-/// most max_iterations/(levels + 2) iterations per level, stepping early once the design
-/// change falls below 0.01.
-pub fn continuation(beta_max: f64, max_iterations: usize) -> Continuation {
-    let levels = beta_max.max(1.0).log2().ceil() as usize;
-    Continuation {
-        beta_start: 1.0,
-        beta_max,
-        factor: 2.0,
-        min_interval: 10,
-        change_tol: 1e-2,
-        max_interval: (max_iterations / (levels + 2)).max(10),
-    }
-}
 
 /// The driver settings `optimise` runs a design's `optimizer` block with (β continuation
 /// up to `beta_max`, Svanberg's initial asymptotes).
@@ -46,7 +31,7 @@ pub fn driver_settings(opt: &design::Optimizer, beta_max: f64) -> DriverSettings
         tolerance: opt.tolerance,
         move_limit: opt.move_limit,
         asy_init: 0.5,
-        continuation: continuation(beta_max, opt.max_iterations),
+        continuation: Continuation::doubling(beta_max, opt.max_iterations),
     }
 }
 
@@ -192,7 +177,10 @@ pub fn run(args: OptimiseArgs) -> Result<u8, CommandError> {
     }
     let (mut state, mut history) = match resumed {
         Some(ck) => (ck.state, ck.history),
-        None => (DriverState::new(vec![pb.fraction_max; n], 1.0), Vec::new()),
+        None => (
+            DriverState::at_start(vec![pb.fraction_max; n], &settings.continuation),
+            Vec::new(),
+        ),
     };
     resume_problem(&mut pb, &state, &history)?;
     if state.iteration > 0 {
@@ -241,7 +229,7 @@ pub fn run(args: OptimiseArgs) -> Result<u8, CommandError> {
     if let Some(e) = checkpoint_error {
         return Err(failed(format!("cannot write the checkpoint: {e:#}")));
     }
-    let (final_ev, _, best_iteration) = reported_design(&mut pb, &state)?;
+    let (final_ev, _, best_iteration) = driver::reported_design(&mut pb, &state).map_err(failed)?;
     let energies = pb.solver.shell.assembler.element_energies().to_vec();
     let (status, code) = status_of(&stop);
     let sum = |f: fn(&IterationLog) -> f64| history.iter().map(f).sum::<f64>();
@@ -371,28 +359,6 @@ pub fn write_history(history: &[IterationLog], dir: &Path) -> anyhow::Result<()>
     Ok(())
 }
 
-/// The design a run reports: the one after the last update, unless the loop evaluated a
-/// better one at the final β (`DriverState::best`; MMA is not monotone near a reached
-/// target). Returns its evaluation, its design variables and, if it is the kept best design,
-/// the iteration that evaluated it.
-pub(crate) fn reported_design(
-    pb: &mut lce_opt::problem::IlluminationProblem,
-    state: &DriverState,
-) -> Result<(lce_opt::problem::DesignEvaluation, Vec<f64>, Option<usize>), CommandError> {
-    let ev = pb
-        .evaluate(&state.rho, state.warm_start.as_ref())
-        .map_err(failed)?;
-    if let Some(best) = &state.best {
-        let solved = ev.equilibrium.status == lce_fem::solver::SolveStatus::Converged;
-        if !solved || best.better_than(ev.objective, driver::violation(pb, &ev)) {
-            let from = ev.equilibrium.state.clone();
-            let ev = pb.evaluate(&best.rho, Some(&from)).map_err(failed)?;
-            return Ok((ev, best.rho.clone(), Some(best.iteration)));
-        }
-    }
-    Ok((ev, state.rho.clone(), None))
-}
-
 /// `optimise DESIGN.json --resume DIR`: the checkpoint must belong to that design (same JSON
 /// contents, whatever the layout); otherwise the resumed run would silently continue another
 /// design's optimisation.
@@ -431,315 +397,9 @@ fn resume_problem(
 ) -> Result<(), CommandError> {
     driver::restore_factorisation(pb, state).map_err(failed)?;
     if let Some(last) = history.last() {
-        pb.projection = HeavisideProjection::new(pb.projection.eta, last.beta).map_err(failed)?;
+        pb.set_beta(last.beta).map_err(failed)?;
     }
     Ok(())
-}
-
-/// Everything a path optimisation needs.
-struct PathRun<'a> {
-    d: &'a design::Design,
-    built: &'a build::Built,
-    pb: &'a mut lce_opt::problem::IlluminationProblem,
-    settings: &'a DriverSettings,
-    dir: &'a Path,
-    node: usize,
-    targets: &'a [[f64; 3]],
-    gamma: f64,
-    t0: Instant,
-    design_path: &'a Path,
-    design_text: &'a str,
-    /// The checkpoint to continue from (already checked against the design).
-    resume: Option<Checkpoint>,
-    checkpoint_every: usize,
-    /// Stop once this many iterations, summed over the targets, are done.
-    stop_after: Option<usize>,
-    quiet: bool,
-}
-
-/// The driver state a target starts from: the previous target's design and equilibrium
-/// (the β continuation restarts at 1: at the final β a discrete pattern has vanishing
-/// projection slopes and could not move), or the uniform design for the first target.
-fn start_of_target(
-    previous: Option<(&FinishedTarget, ShellState)>,
-    n: usize,
-    fraction_max: f64,
-) -> DriverState {
-    match previous {
-        None => DriverState::new(vec![fraction_max; n], 1.0),
-        Some((f, ws)) => {
-            let mut s = DriverState::new(f.rho.clone(), 1.0);
-            s.warm_start = Some(ws);
-            s.prev_illumination = Some(f.illumination.clone());
-            s
-        }
-    }
-}
-
-/// Path tracing (SPEC §2): one pattern per target, pattern k warm-started from pattern k−1
-/// (its design and its equilibrium; the β continuation restarts), with the transition penalty
-/// γ Σ_e (ρ_e − ρ_{k−1,e})² added to the position objective of target k.
-///
-/// Checkpoints (`--checkpoint-every N`, `--stop-after K`) count iterations over the whole
-/// path: N and K refer to the sum of the iterations of the finished targets and of the
-/// current one. When checkpoints are on, one is also written whenever a target is finished
-/// (holding the next target's starting state), so that a resumed run never repeats a
-/// finished target.
-fn run_path(mut r: PathRun<'_>) -> Result<u8, CommandError> {
-    let length = r.d.geometry.length_scale();
-    let n = r.pb.model.n_cells();
-    let n_targets = r.targets.len();
-    let (mut progress, mut resumed) = match r.resume.take() {
-        Some(ck) => (ck.path.unwrap_or_default(), Some((ck.state, ck.history))),
-        None => (PathProgress::default(), None),
-    };
-    if let Some((s, _)) = &resumed {
-        eprintln!(
-            "resuming at target {} of {n_targets}, its iteration {} (beta {}); {} iterations of the path done",
-            (progress.target + 1).min(n_targets),
-            s.iteration,
-            s.beta,
-            progress.iterations_done() + s.iteration
-        );
-    }
-    let (dir, design_path, design_text) = (r.dir, r.design_path, r.design_text);
-    let (every, stop_after, quiet) = (r.checkpoint_every, r.stop_after, r.quiet);
-    let max_iterations = r.settings.max_iterations;
-    let checkpoint = |st: &DriverState, h: &[IterationLog], p: &PathProgress| {
-        crate::checkpoint::write(dir, design_path, design_text, st, h, Some(p))
-            .map_err(|e| failed(format!("cannot write the checkpoint: {e:#}")))
-    };
-    let resume_hint = format!("continue with optimise --resume {}", dir.display());
-    // the equilibrium of the last finished target, when computed in this process (a resumed
-    // run has it as the warm start of the checkpoint's driver state)
-    let mut previous_state: Option<ShellState> = None;
-    while progress.target < n_targets {
-        let k = progress.target;
-        let target = r.targets[k];
-        r.pb.objective = lce_opt::objective::Objective::Position {
-            node: r.node,
-            target,
-            length,
-        };
-        let (mut state, mut history) = match resumed.take() {
-            Some((s, h)) => {
-                resume_problem(r.pb, &s, &h)?;
-                (s, h)
-            }
-            None => {
-                let prev = progress.finished.last().zip(previous_state.take());
-                let s = start_of_target(prev, n, r.pb.fraction_max);
-                // the Newton state a target starts with (the previous target's equilibrium
-                // tangent, no predictor memory), as a run resumed here rebuilds it
-                driver::restore_factorisation(r.pb, &s).map_err(failed)?;
-                (s, Vec::new())
-            }
-        };
-        let anchor = progress.finished.last().map(|f| &f.rho);
-        r.pb.transition = match (anchor, r.gamma > 0.0) {
-            (Some(rho), true) => Some((rho.clone(), r.gamma)),
-            _ => None,
-        };
-        let before = progress.iterations_done();
-        let mut checkpoint_error = None;
-        let stop = driver::optimise(r.pb, r.settings, &mut state, &mut |log, st| {
-            history.push(log.clone());
-            let total = before + log.iteration;
-            if !quiet {
-                eprintln!("target {}/{n_targets}  {}", k + 1, progress_line(log));
-            }
-            let stop_now = stop_after.is_some_and(|s| total >= s);
-            let due = every > 0 && total % every == 0;
-            if stop_now || due {
-                if let Err(e) = checkpoint(st, &history, &progress) {
-                    checkpoint_error = Some(e);
-                    return false;
-                }
-            }
-            // a stop at the target's last iteration is a stop between targets (below)
-            !stop_now || log.iteration >= max_iterations
-        })
-        .map_err(failed)?;
-        if let Some(e) = checkpoint_error {
-            return Err(e);
-        }
-        let interrupted = stop == StopReason::Interrupted;
-        let total = before + state.iteration;
-        let (ev, rho, best_iteration) = reported_design(r.pb, &state)?;
-        let energies = r.pb.solver.shell.assembler.element_energies().to_vec();
-        let (status, _) = status_of(&stop);
-        let folder = format!("target-{:02}", k + 1);
-        let sub = r.dir.join(&folder);
-        std::fs::create_dir_all(&sub).map_err(failed)?;
-        output::write_design_copy(&sub, r.design_text)
-            .with_context(|| format!("writing {}", sub.join("design.json").display()))
-            .map_err(failed)?;
-        let x = ev.equilibrium.state.positions[r.node];
-        let err =
-            ((x[0] - target[0]).powi(2) + (x[1] - target[1]).powi(2) + (x[2] - target[2]).powi(2))
-                .sqrt();
-        let change =
-            anchor.map(|a| rho.iter().zip(a).map(|(a, b)| (a - b).abs()).sum::<f64>() / n as f64);
-        let stop_text = interrupted.then(|| {
-            format!(
-                "stopped after {total} iterations of the path (--stop-after), in target {} of {n_targets}; {resume_hint}",
-                k + 1
-            )
-        });
-        let extra = PathTargetShape {
-            optimised: Optimised {
-                objective: ev.objective,
-                objective_reported: None,
-                iterations: state.iteration,
-                best_iteration,
-                beta: state.beta,
-                stop: stop_text.clone(),
-            },
-            target,
-            error: err,
-            pattern_change: change,
-        };
-        let (level, eq) = (&ev.illumination, &ev.equilibrium);
-        let mut result = output::shape_result(
-            r.d,
-            r.built,
-            level,
-            eq,
-            "optimise",
-            Timing::default(),
-            extra,
-        );
-        result.status = status;
-        output::write_outputs(&result, r.built, level, eq, &energies, &sub).map_err(failed)?;
-        write_pattern(&r.pb.model.mesh, &ev.illumination, &sub).map_err(failed)?;
-        write_history(&history, &sub).map_err(failed)?;
-        eprintln!(
-            "target {}/{}: {status} after {} iterations, reached within {:.3e} ({:.3}% of L)",
-            k + 1,
-            n_targets,
-            state.iteration,
-            err,
-            100.0 * err / length
-        );
-        let row = TargetRow {
-            folder,
-            target,
-            position: [x[0], x[1], x[2]],
-            error: err,
-            error_percent_of_length: 100.0 * err / length,
-            status,
-            iterations: state.iteration,
-            pattern_change: change,
-            stopped: interrupted,
-        };
-        let done = FinishedTarget {
-            row,
-            rho,
-            illumination: ev.illumination.clone(),
-            positions: ev
-                .equilibrium
-                .state
-                .positions
-                .iter()
-                .map(|p| [p[0], p[1], p[2]])
-                .collect(),
-        };
-        if interrupted {
-            // the checkpoint is written; report the path so far, the current target too
-            let mut shown = progress.finished.clone();
-            shown.push(done);
-            return write_path_outputs(&r, &shown, stop_text);
-        }
-        progress.finished.push(done);
-        progress.target += 1;
-        let stop_here = stop_after.is_some_and(|s| total >= s) && progress.target < n_targets;
-        if every > 0 || stop_after.is_some() {
-            let next = start_of_target(
-                progress
-                    .finished
-                    .last()
-                    .map(|f| (f, ev.equilibrium.state.clone())),
-                n,
-                r.pb.fraction_max,
-            );
-            checkpoint(&next, &[], &progress)?;
-        }
-        if stop_here {
-            let text = format!(
-                "stopped after {total} iterations of the path (--stop-after), before target {} of {n_targets}; {resume_hint}",
-                progress.target + 1
-            );
-            return write_path_outputs(&r, &progress.finished, Some(text));
-        }
-        previous_state = Some(ev.equilibrium.state);
-    }
-    write_path_outputs(&r, &progress.finished, None)
-}
-
-/// The top-level outputs of a path run from its finished targets: result.json (`targets`,
-/// docs/design-files.md "The optimisation problem"), path.png and path.gif. `stop`: why a stopped run ended early.
-fn write_path_outputs(
-    r: &PathRun<'_>,
-    finished: &[FinishedTarget],
-    stop: Option<String>,
-) -> Result<u8, CommandError> {
-    let mesh = &r.pb.model.mesh;
-    let n_targets = r.targets.len();
-    let failed_any = finished.iter().any(|f| f.row.status == Status::SolveFailed);
-    let status = match (failed_any, &stop) {
-        (true, _) => Status::SolveFailed,
-        (false, Some(_)) => Status::MaxIterations,
-        (false, None) => Status::Converged,
-    };
-    let path_result = PathResult {
-        design: r.d.name.clone(),
-        command: "optimise".to_string(),
-        status,
-        objective_kind: "path".to_string(),
-        transition_penalty: r.gamma,
-        mesh: MeshSummary::of(mesh, None),
-        targets: finished.iter().map(|f| f.row.clone()).collect(),
-        timing: Timing {
-            total_s: Some(r.t0.elapsed().as_secs_f64()),
-            ..Timing::default()
-        },
-        stop: stop.clone(),
-    };
-    result::write(&r.dir.join("result.json"), &path_result).map_err(failed)?;
-    let wanted: Vec<[f64; 2]> = r.targets[..finished.len()]
-        .iter()
-        .map(|t| [t[0], t[2]])
-        .collect();
-    let reached: Vec<[f64; 2]> = finished
-        .iter()
-        .map(|f| [f.positions[r.node][0], f.positions[r.node][2]])
-        .collect();
-    let frames: Vec<lce_pictures::ShapeFrame> = finished
-        .iter()
-        .enumerate()
-        .map(|(k, f)| lce_pictures::ShapeFrame {
-            title: format!("{}: target {} of {}", r.d.name, k + 1, n_targets),
-            deformed: f.positions.clone(),
-            level: f.illumination.clone(),
-        })
-        .collect();
-    lce_pictures::path_png(&r.dir.join("path.png"), &wanted, &reached, (1000, 800))
-        .map_err(failed)?;
-    lce_pictures::deformed_gif(
-        &r.dir.join("path.gif"),
-        &frames,
-        &mesh.nodes,
-        &mesh.cells,
-        &mesh.boundary_edges(),
-        (900, 700),
-        800,
-    )
-    .map_err(failed)?;
-    match &stop {
-        Some(s) => eprintln!("{s}; results so far in {}", r.dir.display()),
-        None => eprintln!("results in {}", r.dir.display()),
-    }
-    Ok(if failed_any { 1 } else { 0 })
 }
 
 /// result.json's `status` (docs/design-files.md "The optimisation problem") and the exit
