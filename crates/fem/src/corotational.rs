@@ -167,6 +167,8 @@ impl CorotationalTriangle {
         want_tangent: bool,
     ) -> ElementResponse {
         let k = self.kinematics(x, r);
+        // by reference: the 18 × 18 stiffness is not copied per evaluation
+        #[allow(clippy::op_ref)]
         let kd = &self.stiffness * k.d;
         let (fbar, energy) = self.eigen.local_response(&k.d, &kd, s);
         let GlobalForce { fp, fe, force } = global_force(&k, &fbar);
@@ -184,6 +186,7 @@ impl CorotationalTriangle {
             let rows = k.h[i] * p.fixed_rows::<3>(6 * i + 3);
             bm.fixed_rows_mut::<3>(6 * i + 3).copy_from(&rows);
         }
+        #[allow(clippy::op_ref)]
         let mut kl = bm.transpose() * (&self.stiffness * bm);
         // Pᵀ L H P
         let mut lb = Mat18::zeros();
