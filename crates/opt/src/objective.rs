@@ -1,5 +1,5 @@
 //! Objectives of the illumination design problem as functions of the equilibrium state
-//! (SPEC §2), each with its exact gradient over the equations for the adjoint.
+//! (docs/theory.md §8), each with its exact gradient over the equations for the adjoint.
 
 use lce_fem::model::{ShellModel, ShellState};
 use lce_fem::sensitivity::add_node_translation_gradient;

@@ -1,6 +1,6 @@
 //! The illumination design problem: design variables ρ → filter → projection → illumination
 //! I → equilibrium → objective and area constraint, with exact gradients by the adjoint
-//! method and the chain rule through projection and filter (SPEC §2, docs/theory.md §8).
+//! method and the chain rule through projection and filter (docs/theory.md §8).
 
 use lce_fem::model::{ShellModel, ShellState};
 use lce_fem::multilevel::EquilibriumSolver;
@@ -24,7 +24,7 @@ pub struct DesignEvaluation {
     /// dg/dρ
     pub constraint_gradient: Vec<f64>,
     pub illumination: Vec<f64>,
-    /// Non-discreteness ND = 4/n Σ_e I_e (1 − I_e) (SPEC §4) and dND/dρ.
+    /// Non-discreteness ND = 4/n Σ_e I_e (1 − I_e) and dND/dρ.
     pub non_discreteness: f64,
     pub non_discreteness_gradient: Vec<f64>,
     pub equilibrium: Equilibrium,
@@ -32,7 +32,7 @@ pub struct DesignEvaluation {
     pub adjoint_s: f64,
 }
 
-/// Non-discreteness of an illumination field, ND = 4/n Σ_e I_e (1 − I_e) (SPEC §4): 0 for a
+/// Non-discreteness of an illumination field, ND = 4/n Σ_e I_e (1 − I_e): 0 for a
 /// 0/1 pattern, 1 for I ≡ 1/2.
 pub fn non_discreteness(level: &[f64]) -> f64 {
     4.0 / level.len().max(1) as f64 * level.iter().map(|l| l * (1.0 - l)).sum::<f64>()
@@ -55,7 +55,7 @@ pub struct IlluminationProblem {
     /// tolerance).
     pub warm_predictor: bool,
     /// Transition penalty γ Σ_e (ρ_e − ρ̂_e)² towards the previous pattern ρ̂ of a path
-    /// (SPEC §2), added to the objective with its gradient 2γ(ρ − ρ̂).
+    /// (docs/theory.md §9), added to the objective with its gradient 2γ(ρ − ρ̂).
     pub transition: Option<(Vec<f64>, f64)>,
     /// Upper bound of the non-discreteness ND, a second constraint ND − bound ≤ 0 that the
     /// driver switches on at the final β (None: no such constraint).

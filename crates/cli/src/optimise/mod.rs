@@ -1,4 +1,4 @@
-//! `lce-design optimise`: find the illumination pattern of a design (SPEC §2, §5).
+//! `lce-design optimise`: find the illumination pattern of a design (docs/theory.md §9, docs/design-files.md).
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -282,7 +282,7 @@ pub fn run(args: OptimiseArgs) -> Result<u8, CommandError> {
     Ok(code)
 }
 
-/// The progress line of one iteration (issue 4: iteration, objective, constraint, change,
+/// The progress line of one iteration (iteration, objective, constraint, change,
 /// non-discreteness, β, seconds).
 fn progress_line(log: &IterationLog) -> String {
     format!(
