@@ -16,8 +16,8 @@ use lce_fem::section::{
     Actuation, EigenResultants, ElementAxes, Material, PenetrationProfile, PlaneStressSection,
     SectionLaw, StrainSource,
 };
-use lce_fem::sensitivity::{add_node_translation_gradient, illumination_gradient};
-use lce_fem::solver::{NewtonSettings, SolveStatus, Start};
+use lce_fem::sensitivity::illumination_gradient;
+use lce_fem::solver::{SolveStatus, Start};
 use rand::{Rng, SeedableRng};
 
 const LIGHT: Actuation = Actuation {
@@ -92,15 +92,6 @@ fn strip(source: Arc<dyn StrainSource>, nx: usize, ny: usize) -> ShellModel {
     ShellModel::with_physics(mesh, Arc::new(section), source, 10.0, &[clamp], &[]).unwrap()
 }
 
-fn settings() -> NewtonSettings {
-    NewtonSettings {
-        load_steps: 4,
-        tolerance: 1e-13,
-        max_iterations: 40,
-        ..Default::default()
-    }
-}
-
 #[test]
 fn evaluated_light_matches_the_linear_light() {
     let linear = strip(Arc::new(LIGHT), 8, 2);
@@ -115,7 +106,7 @@ fn evaluated_light_matches_the_linear_light() {
         .map(|_| rng.random_range(0.0..1.0))
         .collect();
     // a deformed state: the linear model's equilibrium
-    let mut newton = EquilibriumSolver::new(&linear, settings()).unwrap();
+    let mut newton = EquilibriumSolver::new(&linear, common::adjoint_settings()).unwrap();
     let eq = newton
         .solve(&linear, &illum, Start::Cold, &mut |_| {})
         .unwrap();
@@ -149,17 +140,6 @@ fn evaluated_light_matches_the_linear_light() {
     assert!((da - db).norm() < 1e-14 * da.norm());
 }
 
-/// J = |x_tip - target|² / L²
-fn objective(s: &ShellState, tip: usize, target: [f64; 3]) -> (f64, [f64; 3]) {
-    let x = s.positions[tip];
-    let d = [x[0] - target[0], x[1] - target[1], x[2] - target[2]];
-    let l2 = 400.0;
-    (
-        (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) / l2,
-        [2.0 * d[0] / l2, 2.0 * d[1] / l2, 2.0 * d[2] / l2],
-    )
-}
-
 #[test]
 fn adjoint_gradient_of_a_quadratic_source_matches_finite_differences() {
     let model = strip(Arc::new(Quadratic(LIGHT)), 8, 2);
@@ -167,65 +147,24 @@ fn adjoint_gradient_of_a_quadratic_source_matches_finite_differences() {
     let illum: Vec<f64> = (0..model.n_cells())
         .map(|_| rng.random_range(0.3..1.0))
         .collect();
-    let tip = model
-        .mesh
-        .nearest_node([20.0, 0.0, 0.0], None)
-        .unwrap()
-        .node;
-    let target = [15.0, 1.0, 8.0];
-    let mut newton = EquilibriumSolver::new(&model, settings()).unwrap();
-    let eq = newton
-        .solve(&model, &illum, Start::Cold, &mut |_| {})
-        .unwrap();
-    assert_eq!(eq.status, SolveStatus::Converged);
-    let (_, g) = objective(&eq.state, tip, target);
-    let mut dj = vec![0.0; model.n_equations];
-    add_node_translation_gradient(&model, tip, g, &mut dj);
-    let grad = illumination_gradient(
-        &model,
-        &eq.state,
-        &mut newton.newton.linear,
-        &illum,
-        1.0,
-        &dj,
-    )
-    .unwrap();
-    let gmax = grad.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let h = 1e-5;
-    let mut worst: f64 = 0.0;
-    let mut checked = 0;
-    for e in (0..model.n_cells()).step_by(model.n_cells() / 8 + 1) {
-        let mut fd = [0.0; 2];
-        for (k, sgn) in [1.0, -1.0].iter().enumerate() {
-            let mut il = illum.clone();
-            il[e] += sgn * h;
-            let mut nw = EquilibriumSolver::new(&model, settings()).unwrap();
-            let start = Start::Warm {
-                state: eq.state.clone(),
-                reuse_factorisation: false,
-            };
-            let eqp = nw.solve(&model, &il, start, &mut |_| {}).unwrap();
-            assert_eq!(eqp.status, SolveStatus::Converged);
-            fd[k] = objective(&eqp.state, tip, target).0;
-        }
-        let fd = (fd[0] - fd[1]) / (2.0 * h);
-        if grad[e].abs() > 1e-3 * gmax {
-            worst = worst.max((fd - grad[e]).abs() / grad[e].abs());
-            checked += 1;
-        }
-    }
+    let mut c = common::adjoint_against_differences(&model, &illum, 8);
+    let (worst, checked) = (c.worst, c.checked);
     eprintln!("adjoint vs FD (quadratic source): worst relative error {worst:e} over {checked}");
     assert!(checked >= 5);
     assert!(worst < 1e-5, "{worst:e}");
+    let (grad, gmax) = (
+        &c.gradient,
+        c.gradient.iter().fold(0.0f64, |m, v| m.max(v.abs())),
+    );
     // the gradient is not that of the light: the derivative is 2 I times the light's
     let light = strip(Arc::new(LIGHT), 8, 2);
     let grad_light = illumination_gradient(
         &light,
-        &eq.state,
-        &mut newton.newton.linear,
+        &c.state,
+        &mut c.solver.newton.linear,
         &illum,
         1.0,
-        &dj,
+        &c.dj_du,
     )
     .unwrap();
     for ((q, l), i) in grad.iter().zip(&grad_light).zip(&illum) {
