@@ -27,13 +27,23 @@ fn fin_excess(x_mm: f64) -> f64 {
 /// The largest error of the probes' T − T∞, relative to each probe's own
 /// excess, at `nx` cells along, and the power balance's relative residual.
 fn fin_errors(dir: &Scratch, nx: usize) -> (f64, f64) {
-    let design = dir.join(&format!("fin-{nx}.json"));
-    let out = dir.join(&format!("out-{nx}"));
-    std::fs::write(&design, Design::shipped("thermal-fin.json").mesh(nx, 2).text()).unwrap();
+    let design = dir.join(format!("fin-{nx}.json"));
+    let out = dir.join(format!("out-{nx}"));
+    std::fs::write(
+        &design,
+        Design::shipped("thermal-fin.json").mesh(nx, 2).text(),
+    )
+    .unwrap();
     run_ok(&["simulate", s(&design), "--out", s(&out)]);
     let th = &result(&out)["thermal"];
     let mut worst: f64 = 0.0;
-    for (probe, x) in [("x2", 2.0), ("x4", 4.0), ("x6", 6.0), ("x8", 8.0), ("tip", 10.0)] {
+    for (probe, x) in [
+        ("x2", 2.0),
+        ("x4", 4.0),
+        ("x6", 6.0),
+        ("x8", 8.0),
+        ("tip", 10.0),
+    ] {
         let t = th["probe_temperatures"][probe].as_f64().unwrap();
         let exact = fin_excess(x);
         worst = worst.max(((t - AMBIENT) / (BASE - AMBIENT) - exact).abs() / exact);
@@ -48,8 +58,14 @@ fn fin_errors(dir: &Scratch, nx: usize) -> (f64, f64) {
 #[test]
 fn a_strip_fin_matches_the_closed_form_at_second_order() {
     let dir = Scratch::new("thermal-fin");
-    let errors: Vec<(f64, f64)> = [20, 40, 80].iter().map(|&nx| fin_errors(&dir, nx)).collect();
-    let orders: Vec<f64> = errors.windows(2).map(|w| (w[0].0 / w[1].0).log2()).collect();
+    let errors: Vec<(f64, f64)> = [20, 40, 80]
+        .iter()
+        .map(|&nx| fin_errors(&dir, nx))
+        .collect();
+    let orders: Vec<f64> = errors
+        .windows(2)
+        .map(|w| (w[0].0 / w[1].0).log2())
+        .collect();
     eprintln!("fin errors at 20/40/80 cells: {errors:?}; orders {orders:?}");
     assert!(errors[1].0 < 1e-3, "{errors:?}");
     for p in &orders {

@@ -14,3 +14,4 @@ pub mod render;
 pub mod simulate;
 pub mod sweep;
 pub mod thermal;
+pub mod transient;

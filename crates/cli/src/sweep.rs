@@ -123,6 +123,13 @@ pub fn run(a: SweepArgs) -> Result<(), CommandError> {
     let text = design::read_text(path)?;
     let base = design::parse_design(&text, path)?;
     let values = values(&a)?;
+    if base.thermal.as_ref().is_some_and(|t| t.transient.is_some()) {
+        return Err(CommandError::bad_field(
+            path,
+            "thermal.transient",
+            "a sweep solves steady states: remove the transient part to sweep this design",
+        ));
+    }
     let points = if base.thermal.is_some() && is_thermal_source(&a.field) {
         // every value checked as the design's own source (power or intensity)
         for v in &values {

@@ -58,6 +58,9 @@ pub fn simulate(
         model.n_equations,
         route.heat.n_equations()
     );
+    if let Some((transient, heat_capacity)) = d.thermal.as_ref().and_then(|t| t.transient_heat()) {
+        return crate::transient::simulate(path, d, &mut route, transient, heat_capacity, dir);
+    }
     let t_fem = Instant::now();
     let incident = route.incident;
     let (temperatures, eq) = route
@@ -96,7 +99,7 @@ pub fn simulate(
 }
 
 /// result.json, deformed.png, shape.vtu (with the cell temperatures) and temperature.png.
-fn write_thermal_outputs(
+pub(crate) fn write_thermal_outputs(
     result: &ShapeResult<ThermalFields>,
     route: &Route,
     temperatures: &Temperatures,

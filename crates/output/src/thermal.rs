@@ -14,6 +14,25 @@ use serde::Serialize;
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ThermalFields {
     pub thermal: ThermalSummary,
+    /// The heat history of a transient design (absent for the steady state).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub transient: Option<TransientSummary>,
+}
+
+/// `transient` of result.json: the heat history that ends at the written state.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TransientSummary {
+    /// The time reached (s): the last output time whose equilibrium converged.
+    pub time: f64,
+    /// The design's span (s).
+    pub duration: f64,
+    /// Δt (s) and the steps taken.
+    pub step: f64,
+    pub steps: usize,
+    /// `backward_euler` or `crank_nicolson`.
+    pub scheme: &'static str,
+    /// The output times written to transient.csv.
+    pub outputs: usize,
 }
 
 /// `thermal` of result.json: the heat solve's source, balance and temperatures (SI: W, K).
@@ -74,6 +93,7 @@ impl ThermalFields {
                     .map(|p| (p.name.clone(), t.nodal[p.node]))
                     .collect(),
             },
+            transient: None,
         }
     }
 }
@@ -160,7 +180,13 @@ impl SweepTable {
     /// absorbed_power` (a thermal design), and `newton_iterations`. Numbers in the shortest
     /// form that reads back to the same value.
     pub fn csv(&self) -> String {
-        let mut s = String::from("value");
+        self.csv_named("value")
+    }
+
+    /// The same table with `first` as the first column's name (`time` for a transient
+    /// history).
+    pub fn csv_named(&self, first: &str) -> String {
+        let mut s = String::from(first);
         for p in &self.probes {
             for c in ["x", "y", "z", "ux", "uy", "uz"] {
                 let _ = write!(s, ",{p}_{c}");

@@ -140,6 +140,43 @@ fn thermal(f: &Fields, d: &Design, t: &Thermal) -> Check {
              steady temperature is not determined",
         );
     }
+    transient(f, t)
+}
+
+/// The transient history's span, steps and outputs, and the heat capacity it needs.
+fn transient(f: &Fields, t: &Thermal) -> Check {
+    let h = &t.heat;
+    for (field, v) in [
+        ("thermal.heat.density", h.density),
+        ("thermal.heat.specific_heat", h.specific_heat),
+    ] {
+        match (v, &t.transient) {
+            (Some(v), _) => f.positive(field, v)?,
+            (None, Some(_)) => {
+                return f.fail(
+                    field,
+                    "missing: the transient heat problem (thermal.transient) needs the heat                      capacity ρc, from thermal.heat.density (kg/m³) and                      thermal.heat.specific_heat (J/(kg K))",
+                )
+            }
+            (None, None) => {}
+        }
+    }
+    let Some(tr) = &t.transient else {
+        return Ok(());
+    };
+    f.positive("thermal.transient.duration", tr.duration)?;
+    if tr.steps == 0 {
+        return f.fail("thermal.transient.steps", "must be >= 1 (got 0)");
+    }
+    if tr.outputs == 0 || tr.outputs > tr.steps {
+        return f.fail(
+            "thermal.transient.outputs",
+            format!(
+                "must be in [1, thermal.transient.steps = {}] (got {})",
+                tr.steps, tr.outputs
+            ),
+        );
+    }
     Ok(())
 }
 

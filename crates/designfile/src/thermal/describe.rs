@@ -81,5 +81,17 @@ pub(crate) fn describe(t: &Thermal) -> String {
             fixed.join(", ")
         }
     );
+    if let Some((tr, heat_capacity)) = t.transient_heat() {
+        let _ = writeln!(
+            w,
+            "              transient: {} s in {} steps ({}), rho c = {} J/(m^3 K), the shell \
+             at {} output times",
+            num(tr.duration),
+            tr.steps,
+            tr.scheme.name(),
+            num(heat_capacity),
+            tr.outputs
+        );
+    }
     s
 }

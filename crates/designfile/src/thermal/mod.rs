@@ -17,6 +17,7 @@
 mod check;
 mod describe;
 pub mod field;
+pub mod history;
 pub mod route;
 
 pub(crate) use check::check;
@@ -79,6 +80,58 @@ pub struct Thermal {
     pub order: Order,
     pub stretch: Stretch,
     pub heat: Heat,
+    /// The heat history from T∞ after the light is switched on, instead of the steady state
+    /// (absent: steady).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub transient: Option<Transient>,
+}
+
+impl Thermal {
+    /// The transient part and the volumetric heat capacity ρc (J/(m³ K)) it needs, if the
+    /// section has one (validation requires the density and specific heat with it).
+    pub fn transient_heat(&self) -> Option<(&Transient, f64)> {
+        let tr = self.transient.as_ref()?;
+        Some((tr, self.heat.density? * self.heat.specific_heat?))
+    }
+}
+
+/// The transient heat problem ρc h ∂T/∂t + K T = f (docs/theory.md §12): the light switched
+/// on at t = 0 at the incident power, the sheet at the ambient temperature then, and the
+/// shell's quasi-static equilibrium at the output times.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Transient {
+    /// The time span (s).
+    pub duration: f64,
+    /// Equal time steps over the span.
+    pub steps: usize,
+    /// The time scheme.
+    #[serde(default)]
+    pub scheme: TransientScheme,
+    /// Output times, equally spaced over the span (the last at `duration`), each with an
+    /// equilibrium of the shell.
+    pub outputs: usize,
+}
+
+/// The one-step θ scheme of the transient heat problem.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TransientScheme {
+    /// θ = 1.
+    #[default]
+    BackwardEuler,
+    /// θ = ½.
+    CrankNicolson,
+}
+
+impl TransientScheme {
+    /// The scheme's name in the design file.
+    pub fn name(self) -> &'static str {
+        match self {
+            TransientScheme::BackwardEuler => "backward_euler",
+            TransientScheme::CrankNicolson => "crank_nicolson",
+        }
+    }
 }
 
 /// The design's length unit.
@@ -203,6 +256,12 @@ pub struct Heat {
     /// Temperatures held on named node sets (default none).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub fixed: Vec<FixedTemperature>,
+    /// ρ, kg/m³ (the transient problem's heat capacity ρc).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub density: Option<f64>,
+    /// c, J/(kg K).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub specific_heat: Option<f64>,
 }
 
 /// A temperature (K) held on the nodes of a named node set.

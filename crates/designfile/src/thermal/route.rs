@@ -207,13 +207,24 @@ impl Route {
             .steady
             .solve(&self.heat, &power)
             .map_err(RouteError::Heat)?;
+        Ok(self.temperatures_of(nodal, &power))
+    }
+
+    /// The cell temperatures and the heat balance of the nodal temperature `nodal` under the
+    /// cell powers `power`.
+    pub fn temperatures_of(&self, nodal: Vec<f64>, power: &[f64]) -> Temperatures {
         let cell = self.heat.cell_temperatures(&nodal);
-        let balance = self.heat.balance(&nodal, &power);
-        Ok(Temperatures {
+        let balance = self.heat.balance(&nodal, power);
+        Temperatures {
             nodal,
             cell,
             balance,
-        })
+        }
+    }
+
+    /// The design's length unit in metres.
+    pub fn length_unit_metres(&self) -> f64 {
+        self.metres
     }
 
     /// The temperature at `incident` and the shell's equilibrium under it, load-stepped from
