@@ -10,7 +10,8 @@ use crate::error::DesignError;
 use crate::format::num;
 use crate::schema::{Design, Illumination};
 
-use super::{Order, Stretch, Thermal};
+use super::{Order, Stretch, Thermal, ThicknessProfile};
+use lce_fem::thermal::MAX_THICKNESS_POINTS;
 
 type Check = Result<(), DesignError>;
 
@@ -131,6 +132,25 @@ fn thermal(f: &Fields, d: &Design, t: &Thermal) -> Check {
                     ),
                 );
             }
+        }
+    }
+    if let Some(ThicknessProfile::Linear {
+        face_difference,
+        points,
+    }) = t.profile
+    {
+        // |g| ≤ 2 keeps both faces at or above T_ref while the mid-surface heats
+        f.range(
+            "thermal.profile.face_difference",
+            face_difference,
+            "in [-2, 2] (the faces at T_ref + (T_c - T_ref)(1 +- g/2))",
+            |g| g.abs() <= 2.0,
+        )?;
+        if !(1..=MAX_THICKNESS_POINTS).contains(&points) {
+            return f.fail(
+                "thermal.profile.points",
+                format!("must be from 1 to {MAX_THICKNESS_POINTS} (got {points})"),
+            );
         }
     }
     if h.film_coefficient == 0.0 && h.fixed.is_empty() {

@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 
 use crate::format::num;
 
-use super::{Order, Stretch, Thermal};
+use super::{Order, Stretch, Thermal, ThicknessProfile};
 
 /// The thermal section in words: the order and stretch laws, T_ref, the director, the heat
 /// problem and its source.
@@ -55,6 +55,18 @@ pub(crate) fn describe(t: &Thermal) -> String {
         num(t.reference_temperature),
         num(t.director_deg)
     );
+    if let Some(ThicknessProfile::Linear {
+        face_difference,
+        points,
+    }) = t.profile
+    {
+        let _ = writeln!(
+            w,
+            "              through the thickness: linear, the lit face {} (T_c - T_ref) hotter \
+             than the dark face, {points} Gauss-Legendre layers",
+            num(face_difference)
+        );
+    }
     let h = &t.heat;
     let source = match (h.power, h.intensity) {
         (Some(p), _) => format!("incident power {} W over the lit cells", num(p)),

@@ -79,6 +79,41 @@ pub struct Thermal {
     pub order: Order,
     pub stretch: Stretch,
     pub heat: Heat,
+    /// The temperature through the thickness (absent: uniform).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub profile: Option<ThicknessProfile>,
+}
+
+/// The temperature through the thickness about the cell's mid-surface temperature T_c
+/// (docs/theory.md §11, `lce_fem::thermal::ThermalSource`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ThicknessProfile {
+    /// T(ζ) = T_c through the thickness.
+    Uniform {},
+    /// T(ζ) = T_ref + (T_c − T_ref)(1 + g ζ/h): the lit face ζ = +h/2 runs g (T_c − T_ref)
+    /// hotter than the dark face, integrated over `points` Gauss–Legendre layers.
+    Linear {
+        face_difference: f64,
+        #[serde(default = "default_thickness_points")]
+        points: usize,
+    },
+}
+
+/// The Gauss–Legendre layers of a linear profile when the file gives none.
+pub const DEFAULT_THICKNESS_POINTS: usize = 8;
+
+fn default_thickness_points() -> usize {
+    DEFAULT_THICKNESS_POINTS
+}
+
+impl ThicknessProfile {
+    pub fn kind_name(&self) -> &'static str {
+        match self {
+            ThicknessProfile::Uniform {} => "uniform",
+            ThicknessProfile::Linear { .. } => "linear",
+        }
+    }
 }
 
 /// The design's length unit.

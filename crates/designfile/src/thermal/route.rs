@@ -22,7 +22,7 @@ use crate::build::{self, Built};
 use crate::error::DesignError;
 use crate::schema::Design;
 
-use super::{Heat, Order, Stretch, Thermal};
+use super::{Heat, Order, Stretch, Thermal, ThicknessProfile};
 
 /// Why the thermal route of a design cannot be built or its temperature solved.
 #[derive(Debug, thiserror::Error)]
@@ -136,7 +136,7 @@ impl Route {
         let model = ShellModel::with_physics(
             light.model.mesh.clone(),
             Arc::new(section),
-            Arc::new(ThermalSource::uniform(strain)),
+            Arc::new(thermal_source(design, t, strain)?),
             t.director_deg,
             &supports,
             &loads,
@@ -295,6 +295,23 @@ fn thermal_strain(design: &Design, t: &Thermal) -> Result<ThermalStrain, DesignE
     };
     ThermalStrain::new(order, stretch, t.reference_temperature)
         .map_err(|e| bad("thermal.stretch", e))
+}
+
+/// The thermal strain source of the section's thickness profile: uniform, or linear with
+/// the lit face g (T_c − T_ref) hotter than the dark face (docs/theory.md §11).
+fn thermal_source(
+    design: &Design,
+    t: &Thermal,
+    strain: ThermalStrain,
+) -> Result<ThermalSource, DesignError> {
+    match t.profile {
+        None | Some(ThicknessProfile::Uniform {}) => Ok(ThermalSource::uniform(strain)),
+        Some(ThicknessProfile::Linear {
+            face_difference,
+            points,
+        }) => ThermalSource::linear_through_thickness(strain, face_difference, points)
+            .map_err(|e| invalid(design, "thermal.profile", e)),
+    }
 }
 
 /// The heat problem in design lengths (k s, h_c s² with s the unit in metres) with the
