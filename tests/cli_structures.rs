@@ -10,6 +10,14 @@
 //!   1 + ε₀. This holds while W²√|κ∥κ⊥|/h ≪ 1; the test requires it to 1 % at
 //!   W²√|κ∥κ⊥|/h ≤ 0.22, and a ratio more than 2 % below it at W²√|κ∥κ⊥|/h ≈ 1, where
 //!   the mid-surface stretching that a saddle needs stiffens the strip against it;
+//! - `designs/structures/kirigami.json` (the Gmsh sheet of designs/meshes/kirigami-sheet.geo.inc,
+//!   slots 0.3 mm wide across the director), swept over the intensity on the coarse mesh
+//!   (element size 0.8 mm): held at one corner node only, the sheet takes the spontaneous
+//!   strain uniformly (a uniform eigen-strain is compatible and the element takes it exactly,
+//!   docs/theory.md §11), so each slot's gap along the director is 0.3 (1 + ε∥): it closes, to
+//!   1e-8 relative; clamped at both ends it cannot contract, and the slots open instead,
+//!   monotonically with the temperature, the opening within 2 % of that on the mesh of
+//!   element size 0.4 mm;
 //! - a bad `thermal.profile` exits with status 2 naming the field and its range.
 
 mod common;
@@ -147,6 +155,104 @@ fn the_heated_cantilever_takes_the_anticlastic_curvatures_of_plate_theory() {
     let (fvk, departure) = ratios[2];
     assert!(fvk > 0.9, "{fvk}");
     assert!(departure < 0.98, "{departure}");
+}
+
+/// The sweep.csv of `dir`: its header and rows.
+fn sweep_rows(dir: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+/// Per row of the sweep of `design` over `intensities`: the mean temperature, the gaps
+/// along x of the inner slot and of the notch's mouth, and the largest |u_z| of the probes.
+fn kirigami_gaps(dir: &Scratch, name: &str, design: &Design, intensities: &str) -> Vec<[f64; 4]> {
+    let file = dir.design(&format!("{name}.json"), design);
+    let out = dir.join(name);
+    run_ok(&[
+        "sweep",
+        s(&file),
+        "--field",
+        "thermal.heat.intensity",
+        "--values",
+        intensities,
+        "--out",
+        s(&out),
+    ]);
+    let (header, rows) = sweep_rows(&out);
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    rows.iter()
+        .map(|r| {
+            let gap = |a: &str, b: &str| r[col(&format!("{b}_x"))] - r[col(&format!("{a}_x"))];
+            let uz = ["slot_left", "slot_right", "notch_left", "notch_right"]
+                .iter()
+                .map(|p| r[col(&format!("{p}_uz"))].abs())
+                .fold(0.0, f64::max);
+            [
+                r[col("t_mean")],
+                gap("slot_left", "slot_right"),
+                gap("notch_left", "notch_right"),
+                uz,
+            ]
+        })
+        .collect()
+}
+
+#[test]
+fn the_kirigami_slots_close_when_free_and_open_when_the_ends_are_held() {
+    let dir = Scratch::new("structures-kirigami");
+    let coarse = common::shipped("meshes/kirigami-coarse.msh");
+    let held = Design::shipped("structures/kirigami.json").set("geometry.path", s(&coarse));
+    let free = held.clone().set(
+        "supports",
+        json!([{"node": [0.0, 0.0, 0.0], "kind": "clamped"}]),
+    );
+    for [t, slot, notch, _] in kirigami_gaps(&dir, "free", &free, "100,400,1000") {
+        let closed = 0.3 * (1.0 + strains(t).0);
+        eprintln!(
+            "free, T = {t:.2} K: slot {slot:.6}, notch {notch:.6}, 0.3 (1 + ε∥) = {closed:.6}"
+        );
+        assert!(slot < 0.3);
+        assert!((slot / closed - 1.0).abs() < 1e-8, "{slot} vs {closed}");
+        assert!((notch / closed - 1.0).abs() < 1e-8, "{notch} vs {closed}");
+    }
+    let rows = kirigami_gaps(&dir, "held", &held, "100,400,1000");
+    let mut last = [0.3, 0.3];
+    for &[t, slot, notch, uz] in &rows {
+        eprintln!("held, T = {t:.2} K: slot {slot:.6}, notch {notch:.6}");
+        assert!(
+            slot > last[0] && notch > last[1],
+            "{slot}, {notch} after {last:?}"
+        );
+        assert!(uz < 1e-9, "out of plane: {uz}");
+        last = [slot, notch];
+    }
+    // the opening on the mesh of half the element size, at 313.15 K
+    let fine = kirigami_gaps(
+        &dir,
+        "fine",
+        &Design::shipped("structures/kirigami.json")
+            .set("geometry.path", s(&common::shipped("meshes/kirigami.msh"))),
+        "400",
+    );
+    let [_, slot, notch, _] = fine[0];
+    eprintln!("held, fine mesh, T = 313.15 K: slot {slot:.6}, notch {notch:.6}");
+    for (c, f) in [(rows[1][1], slot), (rows[1][2], notch)] {
+        let (c, f) = (c - 0.3, f - 0.3);
+        assert!(
+            (c / f - 1.0).abs() < 0.02,
+            "opening {c} on the coarse mesh, {f} on the fine"
+        );
+    }
 }
 
 #[test]

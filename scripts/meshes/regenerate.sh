@@ -36,7 +36,7 @@ fi
 echo "Gmsh $("${gmsh[@]}" --version 2>&1 | tail -n 1)"
 
 # NAME and whether a binary copy is written beside the ASCII one.
-ascii_only=(cylinder-band moebius)
+ascii_only=(cylinder-band moebius kirigami kirigami-coarse)
 with_binary=(strip-quad strip-tri hemisphere-hole)
 
 mesh() {
