@@ -291,6 +291,15 @@ def write_doc(table):
         for plot in plots:
             lines.append(f"![{lab}: {plot}](results/material-{lab}-{plot}.png)")
             lines.append("")
+    lines += [
+        "## Structures",
+        "",
+        "The anticlastic cantilever (Fig. 3.14) and the kirigami sheet (Fig. 3.15) as thermal",
+        "shell designs, with the curvature ratio and the opening of the holes against the",
+        "temperature: [results-structures.md](results-structures.md) (`python3",
+        "scripts/structures.py`).",
+        "",
+    ]
     DOC.write_text("\n".join(lines))
 
 
