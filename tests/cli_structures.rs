@@ -5,9 +5,9 @@
 //!   (`thermal.profile`, linear) curls toward the lit face along the director and away from
 //!   it across. Plate theory: the free part of the plate takes the eigen-curvature
 //!   κ* = (12/h³) ∫ ε*(ζ) ζ dζ (docs/theory.md §11), so the curvatures along and across are
-//!   those of ε∥ and ε⊥ through the thickness whatever ν, and their ratio is
-//!   ∫ε⊥ζ/∫ε∥ζ ≈ −½ρ^{−3/2}; on the deformed mid-surface each is divided by its stretch
-//!   1 + ε₀. This holds while W²√|κ∥κ⊥|/h ≪ 1; the test requires it to 1 % at
+//!   those of ε∥ and ε⊥ through the thickness whatever ν; on the deformed mid-surface each
+//!   is divided by its stretch 1 + ε₀, and for a small face difference their ratio tends
+//!   to −½ (docs/theory.md §11, "Anticlastic curvature of a heated strip"). This holds while W²√|κ∥κ⊥|/h ≪ 1; the test requires it to 1 % at
 //!   W²√|κ∥κ⊥|/h ≤ 0.22, and a ratio more than 2 % below it at W²√|κ∥κ⊥|/h ≈ 1, where
 //!   the mid-surface stretching that a saddle needs stiffens the strip against it;
 //! - `designs/structures/kirigami.json` (the Gmsh sheet of designs/meshes/kirigami-sheet.geo.inc,

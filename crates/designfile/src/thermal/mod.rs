@@ -107,15 +107,6 @@ fn default_thickness_points() -> usize {
     DEFAULT_THICKNESS_POINTS
 }
 
-impl ThicknessProfile {
-    pub fn kind_name(&self) -> &'static str {
-        match self {
-            ThicknessProfile::Uniform {} => "uniform",
-            ThicknessProfile::Linear { .. } => "linear",
-        }
-    }
-}
-
 /// The design's length unit.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
