@@ -84,7 +84,11 @@ pub struct Thermal {
     /// (absent: steady).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub transient: Option<Transient>,
+    /// The temperature through the thickness (absent: uniform).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub profile: Option<ThicknessProfile>,
 }
+
 
 impl Thermal {
     /// The transient part and the volumetric heat capacity ρc (J/(m³ K)) it needs, if the
@@ -132,6 +136,30 @@ impl TransientScheme {
             TransientScheme::CrankNicolson => "crank_nicolson",
         }
     }
+}
+
+
+/// The temperature through the thickness about the cell's mid-surface temperature T_c
+/// (docs/theory.md §11, `lce_fem::thermal::ThermalSource`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ThicknessProfile {
+    /// T(ζ) = T_c through the thickness.
+    Uniform {},
+    /// T(ζ) = T_ref + (T_c − T_ref)(1 + g ζ/h): the lit face ζ = +h/2 runs g (T_c − T_ref)
+    /// hotter than the dark face, integrated over `points` Gauss–Legendre layers.
+    Linear {
+        face_difference: f64,
+        #[serde(default = "default_thickness_points")]
+        points: usize,
+    },
+}
+
+/// The Gauss–Legendre layers of a linear profile when the file gives none.
+pub const DEFAULT_THICKNESS_POINTS: usize = 8;
+
+fn default_thickness_points() -> usize {
+    DEFAULT_THICKNESS_POINTS
 }
 
 /// The design's length unit.
