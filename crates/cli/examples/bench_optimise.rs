@@ -106,7 +106,7 @@ fn main() -> anyhow::Result<()> {
         pb.model.n_equations,
         rayon::current_num_threads()
     );
-    let mut state = DriverState::at_start(vec![pb.fraction_max; n], &settings.continuation);
+    let mut state = DriverState::at_start(vec![pb.start_level(); n], &settings.continuation);
     let mut logs: Vec<IterationLog> = Vec::new();
     // per design iteration: its time and the median of the three Newton iterations after it
     let mut pairs: Vec<(f64, f64)> = Vec::new();

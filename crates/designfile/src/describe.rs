@@ -409,11 +409,12 @@ fn describe(d: &Design) -> String {
         let _ = writeln!(w, "objective:    {t}");
     }
     if let Some(k) = &d.constraints {
-        let _ = writeln!(
-            w,
-            "constraint:   illuminated area fraction <= {}",
-            num(k.illuminated_fraction_max)
-        );
+        if let Some(s) = k.illuminated_fraction_max {
+            let _ = writeln!(w, "constraint:   illuminated area fraction <= {}", num(s));
+        }
+        if let Some(p) = k.absorbed_power_max {
+            let _ = writeln!(w, "constraint:   absorbed power <= {} W", num(p));
+        }
         if let Some(nd) = k.non_discreteness_max {
             let _ = writeln!(
                 w,

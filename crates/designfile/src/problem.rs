@@ -5,6 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
+use lce_fem::thermal_field::TemperatureField;
 use lce_fem::FemError;
 use lce_opt::driver::{DriverSettings, Method};
 use lce_opt::filter::DensityFilter;
@@ -12,11 +13,13 @@ use lce_opt::inverse::Refiner;
 use lce_opt::objective::Objective;
 use lce_opt::problem::{DesignDomain, IlluminationProblem};
 use lce_opt::projection::Continuation;
+use lce_opt::thermal::ThermalChain;
 use lce_opt::OptError;
 
 use crate::build;
 use crate::error::DesignError;
 use crate::schema::{self, Design, Optimizer, OptimizerMethod};
+use crate::thermal::route::{power_per_level, thermal_shell, RouteError};
 
 /// Why a design gives no optimisation problem.
 #[derive(Debug, thiserror::Error)]
@@ -52,7 +55,14 @@ pub fn problem(path: &Path, d: &Design) -> Result<IlluminationProblem, ProblemEr
         file: path.to_path_buf(),
         source,
     };
-    let built = build::build(d).map_err(invalid)?;
+    // a thermal design's shell reads the temperature excess (its own source and solver)
+    let (built, thermal) = match &d.thermal {
+        Some(_) => {
+            let shell = thermal_shell(d).map_err(|e| route_error(path, e))?;
+            (shell.built, Some((shell.heat, shell.solver)))
+        }
+        None => (build::build(d).map_err(invalid)?, None),
+    };
     let model = built.model;
     let length = d.geometry.length_scale();
     let probe_node = |name: &str| {
@@ -103,17 +113,17 @@ pub fn problem(path: &Path, d: &Design) -> Result<IlluminationProblem, ProblemEr
         )
     })?;
     let eta = d.filter.as_ref().map(|f| f.projection.eta).unwrap_or(0.5);
-    let fraction_max = d
-        .constraints
-        .as_ref()
-        .map(|c| c.illuminated_fraction_max)
-        .ok_or_else(|| {
-            missing(
-                path,
-                "constraints",
-                "the optimisation problem needs constraints.illuminated_fraction_max",
-            )
-        })?;
+    let constraints = d.constraints.as_ref().ok_or_else(|| {
+        missing(
+            path,
+            "constraints",
+            "the optimisation problem needs constraints.illuminated_fraction_max (or, in a \
+             thermal design, constraints.absorbed_power_max)",
+        )
+    })?;
+    // under a power budget the area limit S is not a constraint; it stays 1 (the whole
+    // domain may be lit)
+    let fraction_max = constraints.illuminated_fraction_max.unwrap_or(1.0);
     // the filter over every cell, or over the design domain's cells alone: distances are
     // measured in 3D between the cells' centroids (docs/design-files.md, the optimisation
     // problem), so a curved or closed shell needs no flat parametrisation
@@ -128,13 +138,41 @@ pub fn problem(path: &Path, d: &Design) -> Result<IlluminationProblem, ProblemEr
         ),
     }
     .map_err(ProblemError::Filter)?;
-    let solver = build::newton(d, &model).map_err(invalid)?;
+    let (solver, chain) = match thermal {
+        Some((heat, solver)) => {
+            let a = power_per_level(d, &heat).map_err(|e| route_error(path, e))?;
+            let reference = d.thermal.as_ref().map_or(0.0, |t| t.reference_temperature);
+            let field = TemperatureField::new(heat, reference)
+                .map_err(|e| route_error(path, RouteError::Heat(e)))?;
+            let chain = ThermalChain::new(field, a, constraints.absorbed_power_max)
+                .map_err(ProblemError::Filter)?;
+            (solver, Some(chain))
+        }
+        None => (build::newton(d, &model).map_err(invalid)?, None),
+    };
     let mut pb = IlluminationProblem::new(model, objective, filter, eta, fraction_max, solver);
     if let Some(dm) = domain {
         pb = pb.on_domain(dm).map_err(ProblemError::Filter)?;
     }
+    if let Some(chain) = chain {
+        pb = pb.with_thermal(chain).map_err(ProblemError::Filter)?;
+    }
     pb.non_discreteness_max = d.constraints.as_ref().and_then(|c| c.non_discreteness_max);
     Ok(pb)
+}
+
+/// A thermal route's error as a problem error: the design's values as they are, the heat
+/// problem's as the model's.
+fn route_error(path: &Path, e: RouteError) -> ProblemError {
+    let source = match e {
+        RouteError::Design(d) => return ProblemError::Design(d),
+        RouteError::Fem(f) => f,
+        RouteError::Heat(h) => FemError::from(h),
+    };
+    ProblemError::Model {
+        file: path.to_path_buf(),
+        source,
+    }
 }
 
 /// The design domain of `d` on its `mesh`: the cells of the element sets `domain.regions`

@@ -25,5 +25,6 @@ pub mod solver;
 pub mod statics;
 pub mod support;
 pub mod thermal;
+pub mod thermal_field;
 
 pub use error::{FemError, LinearError};

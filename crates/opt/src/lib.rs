@@ -21,6 +21,8 @@
 //!   transition penalty.
 //! * [`problem`]: ρ → filter → projection → illumination → equilibrium → objective and area
 //!   constraint, with adjoint gradients.
+//! * [`thermal`]: the thermal chain of a problem, level → absorbed power → temperature →
+//!   the shell's field, and the power budget.
 //!
 //! All fallible functions return [`OptError`].
 
@@ -37,6 +39,7 @@ pub mod oc;
 pub mod path;
 pub mod problem;
 pub mod projection;
+pub mod thermal;
 pub mod update;
 
 mod error;

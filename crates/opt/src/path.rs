@@ -187,7 +187,7 @@ pub fn trace<O: PathObserver>(
     stop_after: Option<usize>,
     observer: &mut O,
 ) -> Result<PathEnd<O::Finished>, O::Error> {
-    let (n, fraction_max) = (problem.n_variables(), problem.fraction_max);
+    let (n, fraction_max) = (problem.n_variables(), problem.start_level());
     let continuation = &settings.continuation;
     let mut state = start.unwrap_or_else(|| start_of_target(None, n, fraction_max, continuation));
     while progress.target < path.targets.len() {

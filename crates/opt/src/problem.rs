@@ -1,6 +1,8 @@
 //! The illumination design problem: design variables ρ → filter → projection → illumination
 //! I → equilibrium → objective and area constraint, with exact gradients by the adjoint
-//! method and the chain rule through projection and filter (docs/theory.md §8).
+//! method and the chain rule through projection and filter (docs/theory.md §8). With a
+//! [`ThermalChain`] the shell reads the temperature excess of the absorbed light instead of
+//! I, and the constraint may be a power budget in place of the area limit.
 
 use lce_fem::model::{ShellModel, ShellState};
 use lce_fem::multilevel::EquilibriumSolver;
@@ -11,6 +13,7 @@ use lce_fem::FemError;
 use crate::filter::DensityFilter;
 use crate::objective::Objective;
 use crate::projection::HeavisideProjection;
+use crate::thermal::ThermalChain;
 use crate::OptError;
 
 /// Everything an optimiser iteration needs from one design.
@@ -19,7 +22,8 @@ pub struct DesignEvaluation {
     pub objective: f64,
     /// dJ/dρ
     pub objective_gradient: Vec<f64>,
-    /// g = Σ I_e A_e / Σ A_e - S over the design variables' cells (feasible when ≤ 0)
+    /// g = Σ I_e A_e / Σ A_e - S over the design variables' cells, or with a power budget
+    /// g = Σ_c P_c − P_max over every cell (feasible when ≤ 0)
     pub constraint: f64,
     /// dg/dρ
     pub constraint_gradient: Vec<f64>,
@@ -32,6 +36,17 @@ pub struct DesignEvaluation {
     pub equilibrium: Equilibrium,
     /// Wall time of the adjoint solve and gradient assembly, seconds.
     pub adjoint_s: f64,
+    /// With a thermal chain: the temperature of every cell (K) and the total absorbed power.
+    pub heat: Option<HeatEvaluation>,
+}
+
+/// The heat side of an evaluation through a [`ThermalChain`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct HeatEvaluation {
+    /// T_c per cell.
+    pub cell_temperatures: Vec<f64>,
+    /// Σ_c P_c.
+    pub absorbed_power: f64,
 }
 
 /// Non-discreteness of an illumination field, ND = 4/n Σ_e I_e (1 − I_e): 0 for a
@@ -67,6 +82,7 @@ pub struct IlluminationProblem {
     pub non_discreteness_max: Option<f64>,
     area_weight: Vec<f64>,
     domain: Option<DesignDomain>,
+    thermal: Option<ThermalChain>,
 }
 
 /// The design domain of a problem (docs/design-files.md, the optimisation problem): the
@@ -114,6 +130,7 @@ impl IlluminationProblem {
             non_discreteness_max: None,
             area_weight,
             domain: None,
+            thermal: None,
         }
     }
 
@@ -155,6 +172,68 @@ impl IlluminationProblem {
         self.area_weight = area_weights(&domain_areas);
         self.domain = Some(domain);
         Ok(self)
+    }
+
+    /// The problem whose shell reads the temperature excess of `chain` (its heat problem on
+    /// the model's cells) in place of the light level; with the chain's power budget the
+    /// constraint is Σ P_c ≤ P_max instead of the area limit.
+    ///
+    /// # Errors
+    /// [`OptError::DimensionMismatch`] if the heat problem's cells are not the model's.
+    pub fn with_thermal(mut self, chain: ThermalChain) -> Result<Self, OptError> {
+        let cells = chain.power_per_level().len();
+        if cells != self.model.n_cells() {
+            return Err(OptError::DimensionMismatch {
+                what: "thermal chain cells vs model cells",
+                expected: self.model.n_cells(),
+                got: cells,
+            });
+        }
+        self.thermal = Some(chain);
+        Ok(self)
+    }
+
+    /// The thermal chain (None: the light's strain).
+    pub fn thermal(&self) -> Option<&ThermalChain> {
+        self.thermal.as_ref()
+    }
+
+    /// The power budget P_max of a thermal chain that has one.
+    pub fn power_max(&self) -> Option<f64> {
+        self.thermal.as_ref().and_then(|t| t.power_max)
+    }
+
+    /// The scale of the first constraint, g / scale as the update sees it: P_max with a
+    /// power budget, else S.
+    pub fn constraint_scale(&self) -> f64 {
+        self.power_max().unwrap_or(self.fraction_max)
+    }
+
+    /// The uniform start ρ₀ of a run: S, or with a power budget the level at which the
+    /// domain's cells absorb P_max beside the fixed cells (at most 1).
+    pub fn start_level(&self) -> f64 {
+        let (Some(t), Some(p_max)) = (&self.thermal, self.power_max()) else {
+            return self.fraction_max;
+        };
+        let a = t.power_per_level();
+        let own: f64 = self.domain_levels(a).iter().sum();
+        let fixed = match &self.domain {
+            Some(d) => t.absorbed(&vec![d.outside_level; a.len()]) - d.outside_level * own,
+            None => 0.0,
+        };
+        ((p_max - fixed) / own).clamp(0.0, 1.0)
+    }
+
+    /// The field the shell reads under the levels of all cells `level`: the levels
+    /// themselves, or through a thermal chain the cell temperature excess.
+    pub fn shell_field<'a>(
+        &mut self,
+        level: &'a [f64],
+    ) -> Result<std::borrow::Cow<'a, [f64]>, FemError> {
+        match &mut self.thermal {
+            Some(t) => Ok(std::borrow::Cow::Owned(t.temperatures(level)?.excess)),
+            None => Ok(std::borrow::Cow::Borrowed(level)),
+        }
     }
 
     /// The design domain (None: every cell is a design variable).
@@ -240,6 +319,11 @@ impl IlluminationProblem {
         start: Option<&ShellState>,
     ) -> Result<DesignEvaluation, FemError> {
         let (level, filtered) = self.illumination(projection, rho);
+        let heat = match &mut self.thermal {
+            Some(t) => Some(t.temperatures(&level)?),
+            None => None,
+        };
+        let field: &[f64] = heat.as_ref().map_or(&level, |h| &h.excess);
         let start = match start {
             Some(state) => Start::Warm {
                 state: state.clone(),
@@ -247,18 +331,24 @@ impl IlluminationProblem {
             },
             None => Start::Cold,
         };
-        let equilibrium = self.solver.solve(&self.model, &level, start, &mut |_| {})?;
+        let equilibrium = self.solver.solve(&self.model, field, start, &mut |_| {})?;
         let t_adj = std::time::Instant::now();
         let (objective, objective_gradient) = if equilibrium.status == SolveStatus::Converged {
             let (mut j, dj_du) = self.objective.evaluate(&self.model, &equilibrium.state);
-            let dj_di = illumination_gradient(
-                &self.model,
-                &equilibrium.state,
-                &mut self.solver.newton.linear,
-                &level,
-                1.0,
-                &dj_du,
-            )?;
+            let linear = &mut self.solver.newton.linear;
+            let dj_di = match &mut self.thermal {
+                Some(t) => {
+                    t.level_gradient(&self.model, &equilibrium.state, linear, field, &dj_du)?
+                }
+                None => illumination_gradient(
+                    &self.model,
+                    &equilibrium.state,
+                    linear,
+                    field,
+                    1.0,
+                    &dj_du,
+                )?,
+            };
             let mut g = self.pull_back(projection, &filtered, &self.domain_levels(&dj_di));
             if let Some((anchor, gamma)) = &self.transition {
                 for ((ge, r), a) in g.iter_mut().zip(rho).zip(anchor) {
@@ -270,8 +360,24 @@ impl IlluminationProblem {
         } else {
             (f64::NAN, vec![f64::NAN; rho.len()])
         };
-        let constraint = self.fraction(&level) - self.fraction_max;
-        let constraint_gradient = self.pull_back(projection, &filtered, &self.area_weight);
+        let (constraint, constraint_gradient) = match (&self.thermal, self.power_max()) {
+            (Some(t), Some(p_max)) => {
+                let a = self.domain_levels(t.power_per_level());
+                let g = self.pull_back(projection, &filtered, &a);
+                (t.absorbed(&level) - p_max, g)
+            }
+            _ => {
+                let g = self.pull_back(projection, &filtered, &self.area_weight);
+                (self.fraction(&level) - self.fraction_max, g)
+            }
+        };
+        let heat = match (heat, &self.thermal) {
+            (Some(h), Some(t)) => Some(HeatEvaluation {
+                cell_temperatures: h.cell,
+                absorbed_power: t.absorbed(&level),
+            }),
+            _ => None,
+        };
         let own = self.domain_levels(&level);
         let d_nd: Vec<f64> = own
             .iter()
@@ -290,6 +396,7 @@ impl IlluminationProblem {
             constraint_gradient,
             illumination: level,
             equilibrium,
+            heat,
         })
     }
 }

@@ -15,7 +15,7 @@ use crate::output;
 use crate::render::plan_view;
 
 /// Optimise from the checkpoint `resumed` (already checked against the design) or from the
-/// uniform design ρ = S.
+/// uniform design ρ = S (`IlluminationProblem::start_level`).
 pub(super) fn run(
     r: &Run<'_>,
     pb: &mut IlluminationProblem,
@@ -25,7 +25,7 @@ pub(super) fn run(
     let n = pb.n_variables();
     let mut state = match resumed {
         Some(ck) => ck.state,
-        None => DriverState::at_start(vec![pb.fraction_max; n], &settings.continuation),
+        None => DriverState::at_start(vec![pb.start_level(); n], &settings.continuation),
     };
     // the factorisation the next warm start begins with, as the interrupted run had it
     driver::restore_factorisation(pb, &state)?;

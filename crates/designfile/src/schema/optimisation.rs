@@ -36,8 +36,14 @@ pub struct Domain {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Constraints {
-    /// S in sum(I_e A_e)/sum(A_e) <= S.
-    pub illuminated_fraction_max: f64,
+    /// S in sum(I_e A_e)/sum(A_e) <= S (the area limit; exactly one of this and
+    /// `absorbed_power_max` is given).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub illuminated_fraction_max: Option<f64>,
+    /// P_max (W) in sum_c P_c <= P_max: the power budget of a thermal design, in place of
+    /// the area limit.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub absorbed_power_max: Option<f64>,
     /// Optional bound on the non-discreteness 4/n sum I_e (1 - I_e) of the final pattern,
     /// imposed by MMA at the final beta (absent: no bound).
     #[serde(default, skip_serializing_if = "Option::is_none")]

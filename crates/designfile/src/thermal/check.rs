@@ -1,14 +1,15 @@
 //! Validation of the `thermal` section (docs/design-files.md, "thermal"), without file
 //! access: every value's range, the order law's transition, the heat source given once, the
 //! fixed-temperature sets of the generated kinds, and which other parts of the design a
-//! thermal design takes (no `actuation`, no optimised illumination). Messages name the file,
+//! thermal design takes (no `actuation`; an optimised illumination by an intensity, with a
+//! smoothed order law and a single target). Messages name the file,
 //! the dotted field and the allowed range.
 
 use std::path::Path;
 
 use crate::error::DesignError;
 use crate::format::num;
-use crate::schema::{Design, Illumination};
+use crate::schema::{Design, Illumination, Objective};
 
 use super::{Order, Stretch, Thermal};
 
@@ -71,14 +72,46 @@ pub(crate) fn check(d: &Design, file: &Path) -> Check {
              thermal.stretch, the director from thermal.director_deg",
         );
     }
+    thermal(&f, d, t)?;
     if matches!(d.illumination, Illumination::Optimise {}) {
+        optimised(&f, d, t)?;
+    }
+    Ok(())
+}
+
+/// An optimised illumination through the thermal route (docs/design-files.md, "thermal"):
+/// the absorbed power must follow the pattern (an intensity, not a total power spread over
+/// whatever is lit), the order law must have a gradient (a first-order jump smoothed), and
+/// the objective must be a single target.
+fn optimised(f: &Fields, d: &Design, t: &Thermal) -> Check {
+    if t.heat.power.is_some() {
         return f.fail(
-            "illumination.kind",
-            "'optimise' is not offered for a thermal design: give the lit cells (uniform, \
-             rects, regions or file)",
+            "thermal.heat.power",
+            "is not offered with an optimised illumination: give thermal.heat.intensity \
+             (W/m²), so that each cell absorbs in proportion to its level, and bound the \
+             total with constraints.absorbed_power_max",
         );
     }
-    thermal(&f, d, t)
+    let jump = match t.order {
+        Order::Landau { b, .. } => b > 0.0,
+        Order::Transition { .. } => true,
+        Order::SecondOrder { .. } => false,
+    };
+    if jump && t.order.smoothing().is_none() {
+        return f.fail(
+            "thermal.order.smoothing",
+            "is needed with an optimised illumination: the sharp first-order jump of Q(T) \
+             has no gradient (give the smoothing width in K, > 0)",
+        );
+    }
+    if matches!(d.objective, Some(Objective::Path { .. })) {
+        return f.fail(
+            "objective.kind",
+            "'path' is not offered for a thermal design: give one target (position or \
+             tip_displacement)",
+        );
+    }
+    Ok(())
 }
 
 fn thermal(f: &Fields, d: &Design, t: &Thermal) -> Check {

@@ -113,38 +113,94 @@ fn invalid(design: &Design, field: &str, msg: impl std::fmt::Display) -> DesignE
     }
 }
 
+/// The shell of a thermal design with the thermal source, its heat problem (not yet
+/// factorised) and the shell's equilibrium solver: what a route and an optimisation share.
+pub struct ThermalShell {
+    /// The shell with the thermal strain source, and the probes.
+    pub built: Built,
+    pub heat: HeatModel,
+    /// The design's `solver` settings; no coarse-mesh start, which assumes a source linear
+    /// in the field.
+    pub solver: EquilibriumSolver,
+}
+
+fn thermal_section<'a>(design: &'a Design) -> Result<&'a Thermal, DesignError> {
+    design
+        .thermal
+        .as_ref()
+        .ok_or_else(|| invalid(design, "thermal", "the design has no thermal section"))
+}
+
+/// The thermal shell of `design`: the supports, loads and probes as the light's model has
+/// them (its zero strain), then the same shell with the thermal source, and the heat problem
+/// on its mesh.
+pub fn thermal_shell(design: &Design) -> Result<ThermalShell, RouteError> {
+    let t = thermal_section(design)?;
+    let light = build::build(design)?;
+    let strain = thermal_strain(design, t)?;
+    let section = PlaneStressSection {
+        material: Material {
+            young: design.material.young,
+            poisson: design.material.poisson,
+        },
+        thickness: design.geometry.thickness(),
+    };
+    let (supports, loads) = supports_and_loads(&light.model);
+    let model = ShellModel::with_physics(
+        light.model.mesh.clone(),
+        Arc::new(section),
+        Arc::new(ThermalSource::uniform(strain)),
+        t.director_deg,
+        &supports,
+        &loads,
+    )?;
+    let heat = heat_model(design, t, &model)?;
+    let solver = EquilibriumSolver::new(&model, build::newton_settings(design))?;
+    Ok(ThermalShell {
+        built: Built {
+            model,
+            probes: light.probes,
+        },
+        heat,
+        solver,
+    })
+}
+
+/// The power (W) each cell of `heat` absorbs fully lit under the intensity of the thermal
+/// design `design`, a_c = α I s² A_c (docs/design-files.md, "thermal"); a design that gives
+/// a total power instead has none.
+pub fn power_per_level(design: &Design, heat: &HeatModel) -> Result<Vec<f64>, RouteError> {
+    let t = thermal_section(design)?;
+    let Some(intensity) = t.heat.intensity else {
+        return Err(invalid(
+            design,
+            "thermal.heat.intensity",
+            "missing: the absorbed power per level needs an intensity",
+        )
+        .into());
+    };
+    let s = t.length_unit.metres();
+    let ones = vec![1.0; heat.n_cells()];
+    heat.absorbed_power(&Absorption::Intensity {
+        intensity: intensity * s * s,
+        absorptance: t.heat.absorptance,
+        levels: &ones,
+    })
+    .map_err(RouteError::Heat)
+}
+
 impl Route {
     /// The route of the thermal design `design` under its illumination (or that of the
     /// pattern file `pattern`).
     pub fn new(design: &Design, pattern: Option<&Path>) -> Result<Route, RouteError> {
-        let t = design
-            .thermal
-            .as_ref()
-            .ok_or_else(|| invalid(design, "thermal", "the design has no thermal section"))?;
-        // The supports, loads and probes as the light's model has them (its zero strain),
-        // then the same shell with the thermal source.
-        let light = build::build(design)?;
-        let strain = thermal_strain(design, t)?;
-        let section = PlaneStressSection {
-            material: Material {
-                young: design.material.young,
-                poisson: design.material.poisson,
-            },
-            thickness: design.geometry.thickness(),
-        };
-        let (supports, loads) = supports_and_loads(&light.model);
-        let model = ShellModel::with_physics(
-            light.model.mesh.clone(),
-            Arc::new(section),
-            Arc::new(ThermalSource::uniform(strain)),
-            t.director_deg,
-            &supports,
-            &loads,
-        )?;
-        let levels = build::illumination(design, &model.mesh, pattern)?;
-        let heat = heat_model(design, t, &model)?;
+        let t = thermal_section(design)?;
+        let ThermalShell {
+            built,
+            heat,
+            solver,
+        } = thermal_shell(design)?;
+        let levels = build::illumination(design, &built.model.mesh, pattern)?;
         let steady = SteadyHeat::new(&heat).map_err(RouteError::Heat)?;
-        let solver = EquilibriumSolver::new(&model, build::newton_settings(design))?;
         let (source, incident) = match (t.heat.power, t.heat.intensity) {
             (Some(p), _) => (Source::Power, p),
             (None, Some(i)) => (Source::Intensity, i),
@@ -153,10 +209,7 @@ impl Route {
             }
         };
         let route = Route {
-            built: Built {
-                model,
-                probes: light.probes,
-            },
+            built,
             heat,
             steady,
             solver,

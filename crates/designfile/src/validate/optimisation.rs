@@ -65,8 +65,39 @@ pub(super) fn optimisation(c: &Checker, d: &Design, optimise: bool) -> Check {
 
     // constraints
     if let Some(k) = &d.constraints {
-        let s = k.illuminated_fraction_max;
-        c.fraction("constraints.illuminated_fraction_max", s, false)?;
+        match (k.illuminated_fraction_max, k.absorbed_power_max) {
+            (Some(s), None) => c.fraction("constraints.illuminated_fraction_max", s, false)?,
+            (None, Some(p)) => {
+                if d.thermal.is_none() {
+                    return c.fail(
+                        "constraints.absorbed_power_max",
+                        "is a power budget of a thermal design (a `thermal` section); give \
+                         constraints.illuminated_fraction_max instead",
+                    );
+                }
+                c.finite("constraints.absorbed_power_max", p)?;
+                if p <= 0.0 {
+                    return c.fail(
+                        "constraints.absorbed_power_max",
+                        format!("must be > 0 W (got {})", num(p)),
+                    );
+                }
+            }
+            (None, None) => {
+                return c.fail(
+                    "constraints",
+                    "give illuminated_fraction_max (the area limit, in (0, 1]) or, in a \
+                     thermal design, absorbed_power_max (the power budget, W)",
+                )
+            }
+            (Some(_), Some(_)) => {
+                return c.fail(
+                    "constraints.absorbed_power_max",
+                    "replaces the area limit: give either illuminated_fraction_max or \
+                     absorbed_power_max, not both",
+                )
+            }
+        }
         if let Some(nd) = k.non_discreteness_max {
             c.fraction("constraints.non_discreteness_max", nd, false)?;
             if d.optimizer.as_ref().map(|o| o.method) == Some(OptimizerMethod::Oc) {

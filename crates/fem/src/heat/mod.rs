@@ -26,7 +26,7 @@
 
 use thiserror::Error;
 
-use crate::error::LinearError;
+use crate::error::{FemError, LinearError};
 
 pub mod element;
 mod model;
@@ -75,6 +75,18 @@ pub enum HeatError {
     NothingLit { power: f64 },
     #[error("linear solver: {0}")]
     Linear(#[from] LinearError),
+}
+
+/// A heat solve inside a shell computation: a failed linear solve is a failed solve
+/// (`FemError::LinearSolver`), anything else a value the heat problem cannot take
+/// (`FemError::InvalidModel`, bad input).
+impl From<HeatError> for FemError {
+    fn from(e: HeatError) -> Self {
+        match e {
+            HeatError::Linear(l) => FemError::from(l),
+            other => FemError::InvalidModel(format!("heat problem: {other}")),
+        }
+    }
 }
 
 /// The sheet's conduction and convection.

@@ -203,7 +203,8 @@ impl DriverState {
 
 /// Rebuild the Newton solver's state a resumed run needs, exactly as the interrupted run had
 /// it: the factorisation of the tangent at the warm-start state under its own illumination
-/// (assembly is deterministic) and the predictor memory.
+/// (through a thermal chain, its temperature field; assembly is deterministic) and the
+/// predictor memory.
 pub fn restore_factorisation(
     problem: &mut IlluminationProblem,
     state: &DriverState,
@@ -220,9 +221,10 @@ pub fn restore_factorisation(
     }
     problem.solver.newton.predictor_memory = state.predictor_memory.clone();
     if let (Some(ws), Some(il)) = (&state.warm_start, &state.prev_illumination) {
+        let field = problem.shell_field(il)?;
         problem
             .solver
-            .factorise_tangent_at(&problem.model, ws, il)?;
+            .factorise_tangent_at(&problem.model, ws, &field)?;
     }
     Ok(())
 }

@@ -230,7 +230,7 @@ pub(super) fn target_reached(
 }
 
 /// The responses the update sees: the scaled objective (`mma_objective`), the area constraint
-/// g/S and, with a non-discreteness bound, ND/ND_max − 1 ≤ 0, switched on at the final β
+/// g/S (the power budget g/P_max) and, with a non-discreteness bound, ND/ND_max − 1 ≤ 0, switched on at the final β
 /// (before it the projection cannot make the filtered field discrete; the row stays,
 /// inactive, to keep m fixed).
 fn responses(
@@ -241,7 +241,7 @@ fn responses(
 ) -> Responses {
     let n = ev.objective_gradient.len();
     let (objective, objective_gradient) = mma_objective(problem, ev, scale);
-    let fmax = problem.fraction_max;
+    let fmax = problem.constraint_scale();
     let mut constraints = vec![ev.constraint / fmax];
     let mut dg: Vec<f64> = ev.constraint_gradient.iter().map(|g| g / fmax).collect();
     if let Some(nd_max) = problem.non_discreteness_max {
