@@ -252,7 +252,10 @@ fn bad_thermal_input_names_the_field_and_its_range() {
     rejected(
         "optimised-light",
         |d| d.set("illumination", json!({"kind": "optimise"})),
-        &["illumination.kind", "not offered for a thermal design"],
+        &[
+            "thermal.order.smoothing",
+            "is needed with an optimised illumination",
+        ],
     );
 }
 
