@@ -2,15 +2,19 @@
 //! process (docs/performance.md).
 //!
 //! Run: `cargo run --release -p lce-design --example bench_optimise -- [DESIGN.json]
-//! [--refine K] [--secant K] [--secant-window W] [--no-coarse] [--trace]` (default
-//! designs/pinch.json).
+//! [--refine K] [--secant K] [--secant-window W] [--no-coarse] [--trace] [--light-twin]`
+//! (default designs/pinch.json).
 //! `--refine K` divides every cell into K × K (`--refine 2` is the 4× finer mesh);
 //! `--secant K` sets the secant-accelerated chord steps allowed after a Newton step (0 turns
 //! them off) and `--secant-window W` the relative residual below which they are tried;
 //! `--no-coarse` turns the coarse-mesh start of cold solves off (`solver.coarse_start`), and
 //! `--trace` prints one line per design iteration (Newton iterations, factorisations,
 //! interior-point iterations, and the design iteration, equilibrium and update in Newton
-//! iterations) to standard error.
+//! iterations) to standard error. `--light-twin` runs a thermal design's light-route twin on
+//! the same mesh: its `thermal` section replaced by the light's strain (`actuation` ε∥ =
+//! −0.02 along the thermal director, uniform through the thickness) and its constraint by the
+//! area limit 0.5, so that a thermal design iteration (with its heat solve and heat adjoint)
+//! can be set against a light-route one.
 //!
 //! The optimisation runs exactly as `lce-design optimise` runs it, one design iteration per
 //! call of the driver. After each design iteration one Newton iteration of the same mesh
@@ -69,6 +73,29 @@ where
         .map_err(Into::into)
 }
 
+/// The light-route twin of a thermal design's text: `actuation` ε∥ = −0.02, ε⊥ = 0 along the
+/// thermal director (uniform profile) in place of `thermal`, and the area limit 0.5 in place
+/// of the power budget.
+fn light_twin(text: &str) -> anyhow::Result<String> {
+    let mut v: serde_json::Value = serde_json::from_str(text)?;
+    let o = v
+        .as_object_mut()
+        .ok_or_else(|| anyhow::anyhow!("not a JSON object"))?;
+    let thermal = o
+        .remove("thermal")
+        .ok_or_else(|| anyhow::anyhow!("--light-twin needs a thermal design"))?;
+    o.insert(
+        "actuation".into(),
+        serde_json::json!({"strain_parallel": -0.02, "strain_perpendicular": 0.0,
+                           "director_deg": thermal["director_deg"], "profile": {"kind": "uniform"}}),
+    );
+    o.insert(
+        "constraints".into(),
+        serde_json::json!({"illuminated_fraction_max": 0.5}),
+    );
+    Ok(serde_json::to_string(&v)?)
+}
+
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let path = PathBuf::from(
@@ -78,7 +105,10 @@ fn main() -> anyhow::Result<()> {
             .unwrap_or_else(|| "designs/pinch.json".into()),
     );
     let refine: usize = flag(&args, "--refine")?.unwrap_or(1);
-    let text = std::fs::read_to_string(&path)?;
+    let mut text = std::fs::read_to_string(&path)?;
+    if args.iter().any(|a| a == "--light-twin") {
+        text = light_twin(&text)?;
+    }
     let mut d = design::parse_design(&text, &path).map_err(|e| anyhow::anyhow!("{e}"))?;
     d.mesh.nx *= refine;
     d.mesh.ny *= refine;
@@ -140,7 +170,8 @@ fn main() -> anyhow::Result<()> {
             &state.warm_start,
             &state.prev_illumination,
         ) {
-            let scales = pb.model.element_scales(il, 1.0);
+            let field = pb.shell_field(il)?.into_owned();
+            let scales = pb.model.element_scales(&field, 1.0);
             let mut three = Vec::new();
             for _ in 0..3 {
                 let t = Instant::now();
