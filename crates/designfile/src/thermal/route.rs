@@ -124,7 +124,8 @@ pub struct ThermalShell {
     pub solver: EquilibriumSolver,
 }
 
-fn thermal_section<'a>(design: &'a Design) -> Result<&'a Thermal, DesignError> {
+/// The `thermal` section of `design` (an error naming it if there is none).
+fn thermal_section(design: &Design) -> Result<&Thermal, DesignError> {
     design
         .thermal
         .as_ref()
