@@ -89,7 +89,6 @@ pub struct Thermal {
     pub profile: Option<ThicknessProfile>,
 }
 
-
 impl Thermal {
     /// The transient part and the volumetric heat capacity ρc (J/(m³ K)) it needs, if the
     /// section has one (validation requires the density and specific heat with it).
@@ -137,7 +136,6 @@ impl TransientScheme {
         }
     }
 }
-
 
 /// The temperature through the thickness about the cell's mid-surface temperature T_c
 /// (docs/theory.md §11, `lce_fem::thermal::ThermalSource`).
