@@ -205,6 +205,36 @@ impl ShellModel {
         )
     }
 
+    /// A shell of any section law and strain source (as [`ShellModel::with_physics`]) whose
+    /// director is given per design cell as in [`ShellModel::with_cell_directors`]:
+    /// `directors[c]` (global components) projected on the plane of each triangle of cell c;
+    /// `ShellModel::director` is NaN.
+    pub fn with_physics_cell_directors(
+        mesh: Mesh,
+        section: Arc<dyn SectionLaw>,
+        source: Arc<dyn StrainSource>,
+        directors: &[Vector3<f64>],
+        supports: &[Support],
+        loads: &[NodalLoad],
+    ) -> Result<Self, FemError> {
+        if directors.len() != mesh.n_cells() {
+            return Err(FemError::InvalidModel(format!(
+                "{} directors for {} cells",
+                directors.len(),
+                mesh.n_cells()
+            )));
+        }
+        Self::with_global_director(
+            mesh,
+            section,
+            source,
+            f64::NAN,
+            Directors::PerCell(directors),
+            supports,
+            loads,
+        )
+    }
+
     /// The shell of [`ShellModel::with_physics`] with the global directors `n_global` (its
     /// xy angle `director`, in radians).
     fn with_global_director(

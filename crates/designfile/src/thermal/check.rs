@@ -10,7 +10,7 @@ use crate::error::DesignError;
 use crate::format::num;
 use crate::schema::{Design, Illumination};
 
-use super::{Order, Stretch, Thermal};
+use super::{Order, Stretch, Thermal, ThermalDirector};
 
 type Check = Result<(), DesignError>;
 
@@ -83,6 +83,16 @@ pub(crate) fn check(d: &Design, file: &Path) -> Check {
 
 fn thermal(f: &Fields, d: &Design, t: &Thermal) -> Check {
     f.range("thermal.director_deg", t.director_deg, "finite", |_| true)?;
+    if t.director == Some(ThermalDirector::AlongWalls) && d.geometry.honeycomb_spec().is_none() {
+        return f.fail(
+            "thermal.director",
+            format!(
+                "'along_walls' needs a mesh with walls (geometry kind honeycomb; this geometry \
+                 is '{}'): use director_deg",
+                d.geometry.kind_name()
+            ),
+        );
+    }
     f.temperature("thermal.reference_temperature", t.reference_temperature)?;
     order(f, &t.order)?;
     if let Stretch::Linear { slope, offset } = t.stretch {

@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 
 use crate::format::num;
 
-use super::{Order, Stretch, Thermal};
+use super::{Order, Stretch, Thermal, ThermalDirector};
 
 /// The thermal section in words: the order and stretch laws, T_ref, the director, the heat
 /// problem and its source.
@@ -48,12 +48,18 @@ pub(crate) fn describe(t: &Thermal) -> String {
             "freely jointed chain, lambda = ((1 + 2Q)/(1 - Q))^(1/3)".to_string()
         }
     };
+    let director = match t.director {
+        None => format!("director at {} deg from x", num(t.director_deg)),
+        Some(ThermalDirector::AlongWalls) => format!(
+            "director along the walls (the solid cells at {} deg from x)",
+            num(t.director_deg)
+        ),
+    };
     let _ = writeln!(
         w,
         "thermal:      order {order}{smoothing}; stretch {stretch}; stress free at T_ref = {} K; \
-         director at {} deg from x",
+         {director}",
         num(t.reference_temperature),
-        num(t.director_deg)
     );
     let h = &t.heat;
     let source = match (h.power, h.intensity) {

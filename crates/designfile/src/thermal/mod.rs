@@ -74,11 +74,24 @@ pub struct Thermal {
     pub length_unit: LengthUnit,
     /// The director's (print direction's) angle from x in the xy plane, degrees.
     pub director_deg: f64,
+    /// The director per cell instead, where the mesh has one (absent: `director_deg`
+    /// everywhere).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub director: Option<ThermalDirector>,
     /// T_ref (K): the temperature at which the sheet is stress free.
     pub reference_temperature: f64,
     pub order: Order,
     pub stretch: Stretch,
     pub heat: Heat,
+}
+
+/// A director field of the mesh (docs/design-files.md, "thermal", `director`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ThermalDirector {
+    /// Each wall triangle of a honeycomb along its wall
+    /// (`lce_fem::mesh::Mesh::honeycomb_with_directors`), the solid cells at `director_deg`.
+    AlongWalls,
 }
 
 /// The design's length unit.

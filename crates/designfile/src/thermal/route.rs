@@ -8,6 +8,7 @@ use std::sync::Arc;
 
 use lce_fem::heat::{Absorption, Conduction, FixedTemperature, HeatBalance, HeatError};
 use lce_fem::heat::{HeatModel, SteadyHeat};
+use lce_fem::mesh::Mesh;
 use lce_fem::model::{NodalLoad, ShellModel, Support, SupportKind};
 use lce_fem::multilevel::EquilibriumSolver;
 use lce_fem::section::{Material, PlaneStressSection};
@@ -22,7 +23,7 @@ use crate::build::{self, Built};
 use crate::error::DesignError;
 use crate::schema::Design;
 
-use super::{Heat, Order, Stretch, Thermal};
+use super::{Heat, Order, Stretch, Thermal, ThermalDirector};
 
 /// Why the thermal route of a design cannot be built or its temperature solved.
 #[derive(Debug, thiserror::Error)]
@@ -133,14 +134,25 @@ impl Route {
             thickness: design.geometry.thickness(),
         };
         let (supports, loads) = supports_and_loads(&light.model);
-        let model = ShellModel::with_physics(
-            light.model.mesh.clone(),
-            Arc::new(section),
-            Arc::new(ThermalSource::uniform(strain)),
-            t.director_deg,
-            &supports,
-            &loads,
-        )?;
+        let source = Arc::new(ThermalSource::uniform(strain));
+        let model = match t.director {
+            None => ShellModel::with_physics(
+                light.model.mesh.clone(),
+                Arc::new(section),
+                source,
+                t.director_deg,
+                &supports,
+                &loads,
+            )?,
+            Some(ThermalDirector::AlongWalls) => ShellModel::with_physics_cell_directors(
+                light.model.mesh.clone(),
+                Arc::new(section),
+                source,
+                &wall_directors(design, t, &light.model.mesh)?,
+                &supports,
+                &loads,
+            )?,
+        };
         let levels = build::illumination(design, &model.mesh, pattern)?;
         let heat = heat_model(design, t, &model)?;
         let steady = SteadyHeat::new(&heat).map_err(RouteError::Heat)?;
@@ -267,6 +279,38 @@ fn supports_and_loads(model: &ShellModel) -> (Vec<Support>, Vec<NodalLoad>) {
         }
     }
     (supports, loads)
+}
+
+/// The director of each cell of a honeycomb for `thermal.director = along_walls`
+/// (docs/design-files.md, "thermal"): a wall triangle's along its wall
+/// (`Mesh::honeycomb_with_directors`), a solid cell's at `director_deg` from x.
+fn wall_directors(
+    design: &Design,
+    t: &Thermal,
+    mesh: &Mesh,
+) -> Result<Vec<Vector3<f64>>, DesignError> {
+    let field = "thermal.director";
+    let spec = design
+        .geometry
+        .honeycomb_spec()
+        .ok_or_else(|| invalid(design, field, "'along_walls' needs a honeycomb geometry"))?;
+    let (walls, directions) =
+        Mesh::honeycomb_with_directors(&spec).map_err(|e| invalid(design, "geometry", e))?;
+    if walls.n_cells() != mesh.n_cells() {
+        return Err(invalid(
+            design,
+            field,
+            "the honeycomb's walls do not match the design's mesh",
+        ));
+    }
+    let (sin, cos) = t.director_deg.to_radians().sin_cos();
+    Ok(directions
+        .iter()
+        .map(|d| match d {
+            Some([x, y]) => Vector3::new(*x, *y, 0.0),
+            None => Vector3::new(cos, sin, 0.0),
+        })
+        .collect())
 }
 
 /// The order law, stretch law and T_ref of the section (docs/theory.md §10–11).

@@ -99,6 +99,15 @@ impl HoneycombSpec {
         )
     }
 
+    /// The centres of the holes and their circumradius (for the tests of the directors).
+    #[cfg(test)]
+    pub(super) fn holes(&self) -> Result<(Vec<[f64; 2]>, f64), MeshError> {
+        let layout = self.layout()?;
+        let rho = (layout.pitch - self.wall) / SQRT3;
+        let centres = layout.points.iter().filter(|p| p.1).map(|p| p.0);
+        Ok((centres.collect(), rho))
+    }
+
     /// The lattice, its pattern of holes centred in the rectangle.
     fn layout(&self) -> Result<Layout, MeshError> {
         self.check()?;
@@ -240,11 +249,22 @@ fn count(a: [f64; 2], b: [f64; 2], size: f64) -> usize {
 
 /// Triangles of a holed cell's ring: each quadrilateral between two cuts in columns about 2h
 /// apart (as many as its outer side, shared with the neighbour, is cut into), each column in
-/// layers about h thick, neighbouring columns zipped.
-fn ring(cuts: &[Cut], h: f64, nodes: &mut Nodes, triangles: &mut Vec<[usize; 3]>) {
+/// layers about h thick, neighbouring columns zipped. Each triangle's wall direction goes to
+/// `along` (one entry per triangle so far): the unit vector of the piece of the hole's side its quadrilateral rests on (the
+/// cuts pass through the hole's corners, so that piece lies on one side).
+fn ring(
+    cuts: &[Cut],
+    h: f64,
+    nodes: &mut Nodes,
+    triangles: &mut Vec<[usize; 3]>,
+    along: &mut Vec<Option<[f64; 2]>>,
+) {
     for q in 0..cuts.len() {
         let (a, b) = (&cuts[q], &cuts[(q + 1) % cuts.len()]);
         let (ai, bi) = (a.inner.expect("a hole"), b.inner.expect("a hole"));
+        let side = sub(bi, ai);
+        let length = side[0].hypot(side[1]);
+        let direction = [side[0] / length, side[1] / length];
         let pieces = count(a.outer, b.outer, 2.0 * h);
         let column = |i: usize| -> Vec<[f64; 2]> {
             let s = i as f64 / pieces as f64;
@@ -260,6 +280,7 @@ fn ring(cuts: &[Cut], h: f64, nodes: &mut Nodes, triangles: &mut Vec<[usize; 3]>
             zip(&nodes.points, &left, &right, triangles);
             left = right;
         }
+        along.resize(triangles.len(), Some(direction));
     }
 }
 
@@ -308,12 +329,27 @@ impl Mesh {
     /// `walls_x_min` and `walls_x_max` those of the holes at each end (within three quarters
     /// of a pitch of the first or last hole along x, so one hole of each row).
     pub fn honeycomb(spec: &HoneycombSpec) -> Result<Mesh, MeshError> {
+        Self::honeycomb_with_directors(spec).map(|(mesh, _)| mesh)
+    }
+
+    /// The mesh of [`Mesh::honeycomb`] and the print direction of each of its triangles
+    /// (design cells): for a triangle of `walls`, the unit vector along the side of its hole
+    /// that its piece of the ring rests on, which is the axis of its wall (the wall's
+    /// mid-line between its two hexagon corners is parallel to that side; the ring is cut
+    /// radially through the hole's corners, so each triangle of a junction takes the wall
+    /// of its own sector); None for a triangle of `solid`. See docs/design-files.md,
+    /// "thermal", `director`.
+    #[allow(clippy::type_complexity)]
+    pub fn honeycomb_with_directors(
+        spec: &HoneycombSpec,
+    ) -> Result<(Mesh, Vec<Option<[f64; 2]>>), MeshError> {
         let layout = spec.layout()?;
         let (l, w, t) = (spec.length, spec.width, spec.wall);
         let scale = l.max(w);
         let rho = (layout.pitch - t) / SQRT3;
         let mut nodes = Nodes::new(1e-9 * scale, [l, w]);
         let mut triangles: Vec<[usize; 3]> = Vec::new();
+        let mut directions: Vec<Option<[f64; 2]>> = Vec::new();
         let rectangle = [[0.0, 0.0], [l, 0.0], [l, w], [0.0, w]];
         // triangles about h across and 2h along
         let h = 0.5 * t / spec.layers as f64;
@@ -347,11 +383,12 @@ impl Mesh {
             let cuts = cuts(c, &hole, &poly);
             let first = triangles.len();
             if holed {
-                ring(&cuts, h, &mut nodes, &mut triangles);
+                ring(&cuts, h, &mut nodes, &mut triangles, &mut directions);
                 walls.extend(first..triangles.len());
                 rings.push((c, first..triangles.len()));
             } else {
                 solid(c, &cuts, h, &mut nodes, &mut triangles);
+                directions.resize(triangles.len(), None);
                 solids.extend(first..triangles.len());
             }
         }
@@ -378,7 +415,7 @@ impl Mesh {
         let nodes: Vec<[f64; 3]> = points.iter().map(|p| [p[0], p[1], 0.0]).collect();
         let cells: Vec<Vec<usize>> = triangles.iter().map(|t| t.to_vec()).collect();
         let element_size = longest_cell_side(&nodes, &cells);
-        Ok(Mesh {
+        let mesh = Mesh {
             nodes,
             triangle_cell: (0..triangles.len()).collect(),
             triangles,
@@ -391,7 +428,8 @@ impl Mesh {
                 sets
             },
             element_size,
-        })
+        };
+        Ok((mesh, directions))
     }
 }
 

@@ -383,3 +383,82 @@ fn honeycomb_of_a_given_pitch_fits_as_many_cells_as_room_allows() {
     let holes = (boundary_length(&m) - 2.0 * (66.0 + 14.0)) / (6.0 * side);
     assert!((holes - 25.0).abs() < 1e-9, "{holes} holes");
 }
+
+/// The print directions of `Mesh::honeycomb_with_directors`: each wall triangle's is the unit
+/// vector along the side of its hole in its angular sector about the hole's centre (the
+/// side between the corners at 30° + 60° k and 30° + 60° (k + 1), direction 150° + 60° k),
+/// every edge of it on its hole's outline is parallel to it, and the solid cells have none.
+#[test]
+fn honeycomb_wall_triangles_point_along_their_walls() {
+    for (along, across, layers) in [(12, 3, 1), (10, 2, 2)] {
+        let spec = HoneycombSpec {
+            length: 66.0,
+            width: 14.0,
+            wall: 0.8,
+            cells: HoneycombCells::Counts { along, across },
+            layers,
+        };
+        let (m, directors) = Mesh::honeycomb_with_directors(&spec).unwrap();
+        let plain = Mesh::honeycomb(&spec).unwrap();
+        assert_eq!((&m.nodes, &m.triangles), (&plain.nodes, &plain.triangles));
+        assert_eq!(directors.len(), m.n_cells());
+        let (centres, rho) = spec.holes().unwrap();
+        let centroids = m.cell_centroids();
+        let on_hole = |p: [f64; 3]| {
+            centres.iter().any(|c| {
+                let (dx, dy) = (p[0] - c[0], p[1] - c[1]);
+                // on the hexagon of circumradius ρ (corners at 30° + 60° k): its apothem
+                // along the side's normal at 60° k
+                (0..6).any(|k| {
+                    let a = (60.0 * k as f64).to_radians();
+                    (dx * a.cos() + dy * a.sin() - 0.5 * 3f64.sqrt() * rho).abs() < 1e-9
+                }) && dx.hypot(dy) <= rho + 1e-9
+            })
+        };
+        for &c in &m.element_sets["solid"] {
+            assert_eq!(directors[c], None);
+        }
+        let mut edges_checked = 0;
+        for &c in &m.element_sets["walls"] {
+            let d = directors[c].expect("a wall triangle has a direction");
+            assert!((d[0].hypot(d[1]) - 1.0).abs() < 1e-14);
+            let g = centroids[c];
+            let hole = centres
+                .iter()
+                .min_by(|a, b| {
+                    let da = (g[0] - a[0]).hypot(g[1] - a[1]);
+                    da.total_cmp(&(g[0] - b[0]).hypot(g[1] - b[1]))
+                })
+                .unwrap();
+            let theta = (g[1] - hole[1]).atan2(g[0] - hole[0]).to_degrees();
+            let k = ((theta - 30.0) / 60.0).floor();
+            let side = (150.0 + 60.0 * k).to_radians();
+            let cross = d[0] * side.sin() - d[1] * side.cos();
+            assert!(
+                cross.abs() < 1e-12,
+                "cell {c}: {d:?} against {}°",
+                150.0 + 60.0 * k
+            );
+            let t = m.triangles[c];
+            for e in 0..3 {
+                let (p, q) = (m.nodes[t[e]], m.nodes[t[(e + 1) % 3]]);
+                if on_hole(p) && on_hole(q) {
+                    let (ex, ey) = (q[0] - p[0], q[1] - p[1]);
+                    assert!(
+                        (d[0] * ey - d[1] * ex).abs() < 1e-9 * ex.hypot(ey),
+                        "cell {c}"
+                    );
+                    edges_checked += 1;
+                }
+            }
+        }
+        // each edge of the holes' outlines is a side of one wall triangle
+        let hole_edges = m
+            .boundary_edges()
+            .iter()
+            .filter(|e| on_hole(m.nodes[e[0]]) && on_hole(m.nodes[e[1]]))
+            .count();
+        assert!(hole_edges > 0);
+        assert_eq!(edges_checked, hole_edges);
+    }
+}
