@@ -6,6 +6,7 @@ use std::path::Path;
 use lce_fem::mesh::Mesh;
 use lce_fem::model::{edge_loads, NodalLoad, ShellModel, Support as FemSupport};
 use lce_fem::section::{Actuation, Material};
+use lce_fem::statics::gravity_loads;
 use nalgebra::Vector3;
 
 use crate::error::DesignError;
@@ -85,6 +86,15 @@ pub fn build(design: &Design) -> Result<Built, lce_fem::FemError> {
                     });
                 }
             }
+            Load::Gravity {
+                density,
+                acceleration,
+            } => loads.extend(gravity_loads(
+                &mesh,
+                design.geometry.thickness(),
+                *density,
+                Vector3::from(*acceleration),
+            )),
         }
     }
     let h = mesh.element_size;

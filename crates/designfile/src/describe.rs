@@ -305,6 +305,14 @@ fn describe(d: &Design) -> String {
                     vec_str(at)
                 )
             }
+            Load::Gravity {
+                density,
+                acceleration,
+            } => format!(
+                "self-weight of density {} under the acceleration {} (lumped to the nodes)",
+                num(*density),
+                vec_str(acceleration)
+            ),
         };
         let _ = writeln!(w, "{label} {t}");
     }

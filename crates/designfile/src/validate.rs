@@ -371,6 +371,13 @@ fn validate_rest(c: &Checker, d: &Design, h_e: f64) -> Check {
                 c.on_shell(&format!("{f}.at"), "the point", &d.geometry, h_e, at)?;
                 c.vec3(&format!("{f}.force"), force)?;
             }
+            Load::Gravity {
+                density,
+                acceleration,
+            } => {
+                c.positive(&format!("{f}.density"), *density)?;
+                c.vec3(&format!("{f}.acceleration"), acceleration)?;
+            }
         }
     }
 

@@ -3,13 +3,38 @@
 //! free equations, the illumination I and the external loads scaled together by λ.
 
 use faer::sparse::SparseColMatRef;
+use nalgebra::Vector3;
 use rayon::prelude::*;
 
 use crate::assembly::{gather_nodes, Assembler, TangentForm};
 use crate::corotational::Vec18;
 use crate::error::FemError;
-use crate::model::{ShellModel, ShellState, NODE_DOFS};
+use crate::mesh::Mesh;
+use crate::model::{NodalLoad, ShellModel, ShellState, NODE_DOFS};
 use crate::nonlinear::{norm, NonlinearProblem, Residual};
+
+/// The self-weight of a shell of thickness `thickness` and density `density` under the
+/// gravitational acceleration `gravity` (global components, fixed in space) as nodal forces
+/// (docs/theory.md §6, "Gravity"): f_a = ρ h A_a g with the lumped area A_a of each node
+/// (`Mesh::lumped_areas`, the lumping of the dynamics' masses), a dead load scaled with the
+/// other loads by the load factor. Nodes without area get none.
+pub fn gravity_loads(
+    mesh: &Mesh,
+    thickness: f64,
+    density: f64,
+    gravity: Vector3<f64>,
+) -> Vec<NodalLoad> {
+    mesh.lumped_areas()
+        .iter()
+        .enumerate()
+        .filter(|(_, a)| **a > 0.0)
+        .map(|(node, a)| NodalLoad {
+            node,
+            force: gravity * (density * thickness * a),
+            moment: Vector3::zeros(),
+        })
+        .collect()
+}
 
 /// What the static problem of one model keeps between solves: the assembler (sparsity
 /// pattern, gather maps, the tangent's values), the element forces at the reference state

@@ -412,6 +412,9 @@ pub enum Load {
     EdgeForce { edge: Edge, force: Vec3 },
     /// A force at the node nearest to `at`.
     PointForce { at: Vec3, force: Vec3 },
+    /// The self-weight: density ρ (mass per volume) under the acceleration g (global
+    /// components), in the design's consistent units, lumped to the nodes.
+    Gravity { density: f64, acceleration: Vec3 },
 }
 
 /// A named point of the undeformed mid-surface: `[x, y, z]` (nearest node) or

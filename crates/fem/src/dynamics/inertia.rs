@@ -66,13 +66,7 @@ impl Inertia {
     /// The lumped area A_a = Σ_{e∋a} A_e/3 of each node of `mesh` (A_e the reference areas of
     /// the triangles around it): what the masses and the contact penalties are per unit of.
     pub fn nodal_areas(mesh: &Mesh) -> Vec<f64> {
-        let mut area = vec![0.0; mesh.n_nodes()];
-        for (tri, a) in mesh.triangles.iter().zip(mesh.triangle_areas()) {
-            for &n in tri {
-                area[n] += a / 3.0;
-            }
-        }
-        area
+        mesh.lumped_areas()
     }
 
     /// The inertia of global DOF `dof`: m_a for a translation, j_a for a rotation.

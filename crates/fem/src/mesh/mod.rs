@@ -196,6 +196,19 @@ impl Mesh {
             .collect()
     }
 
+    /// The lumped area A_a = Σ_{e∋a} A_e/3 of each node (A_e the reference areas of the
+    /// triangles around it): what lumped masses, self-weight and contact penalties are per
+    /// unit of.
+    pub fn lumped_areas(&self) -> Vec<f64> {
+        let mut area = vec![0.0; self.n_nodes()];
+        for (tri, a) in self.triangles.iter().zip(self.triangle_areas()) {
+            for &n in tri {
+                area[n] += a / 3.0;
+            }
+        }
+        area
+    }
+
     /// Area of each design cell (sum of its triangles).
     pub fn cell_areas(&self) -> Vec<f64> {
         let mut a = vec![0.0; self.cells.len()];
