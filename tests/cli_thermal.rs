@@ -4,7 +4,7 @@
 //!   spontaneous strain of the Landau–de Gennes order and the linear stretch law
 //!   (docs/theory.md §10–11) at the temperature T∞ + αI/(2h_c): tip displacement L ε∥ and
 //!   width change W ε⊥ to 1e-8 relative, by simulate and by a sweep of the intensity;
-//! - `designs/honeycomb-arm.json` bends toward its lit (top) side, its absorbed power is the
+//! - `designs/honeycomb-arm.json` bends toward its lit top walls, its absorbed power is the
 //!   absorptance times the incident power and goes out by convection and through the clamp;
 //! - bad thermal input exits with status 2 naming the file, the field and the allowed range,
 //!   before anything is solved or written.
@@ -119,14 +119,17 @@ fn the_honeycomb_arm_bends_toward_its_lit_side() {
     ]);
     let r = result(&out);
     let th = &r["thermal"];
-    // 1 W incident, absorptance 0.3; out by convection and through the clamp
+    // 1 W incident, absorptance 0.18; out by convection and through the clamp
     let absorbed = th["absorbed_power"].as_f64().unwrap();
-    assert!(relative(absorbed, 0.3) < 1e-12, "{absorbed}");
+    assert!(relative(absorbed, 0.18) < 1e-12, "{absorbed}");
     let out_power = th["convected_power"].as_f64().unwrap() + th["fixed_power"].as_f64().unwrap();
     assert!(relative(out_power, absorbed) < 1e-10);
-    // the lit top (y > 7) is warmer than the dark bottom, and contracts: the tip moves up
+    // the lit top walls are warmer than the dark bottom, and contract: the tip moves up
     let t = &th["probe_temperatures"];
-    assert!(t["tip_top"].as_f64().unwrap() > t["tip_bottom"].as_f64().unwrap() + 10.0);
+    assert!(t["tip_top"].as_f64().unwrap() > t["tip_bottom"].as_f64().unwrap() + 1.0);
+    // 1 W is where the hottest wall reaches the clearing temperature 360.15 K
+    let t_max = th["temperature"]["max"].as_f64().unwrap();
+    assert!((t_max - 360.15).abs() < 2.0, "{t_max}");
     let tip = floats(&r["probes"]["tip"]["displacement"]);
     assert!(tip[1] > 5.0 && tip[0] < 0.0, "tip displacement {tip:?}");
 }
