@@ -6,6 +6,8 @@
 //!   across the arm: the middle of the arm narrows instead of widening, and both its length
 //!   and width strains lie between the mean of the three wall directions' spontaneous strains
 //!   (ε∥ + ε⊥)/2 (the mean of n ⊗ n over three directions 120° apart is I/2) and ε∥;
+//! - `regions` illumination restricted to an x-range lights only the set's cells whose
+//!   centroid lies in it, and `thermal.heat.fixed` holds the nodes of an element set;
 //! - bad values of the new fields exit with status 2 naming the file and the field.
 
 mod common;
@@ -107,6 +109,40 @@ fn a_comb_heated_uniformly_contracts_along_its_walls() {
     }
 }
 
+#[test]
+fn a_region_restricted_in_x_and_a_held_element_set() {
+    let dir = Scratch::new("comb-regions");
+    let file = dir.design(
+        "design.json",
+        &free_comb()
+            .set(
+                "illumination",
+                json!({"kind": "regions", "regions": [{"set": "walls_top", "x": [0.0, 33.0]}]}),
+            )
+            .set(
+                "thermal.heat.fixed",
+                json!([{"set": "walls_bottom", "temperature": 300.0}]),
+            ),
+    );
+    let out = dir.join("out");
+    run_ok(&["simulate", s(&file), "--out", s(&out)]);
+    // pattern.csv: element,x,y,level; the lit cells are top walls of the left half
+    let text = std::fs::read_to_string(out.join("pattern.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    let lit: Vec<&Vec<f64>> = rows.iter().filter(|r| r[3] == 1.0).collect();
+    assert!(lit.len() > 100, "{} lit cells", lit.len());
+    assert!(lit.iter().all(|r| r[1] <= 33.0 && r[2] > 8.0));
+    assert!(rows.iter().all(|r| r[3] == 0.0 || r[3] == 1.0));
+    // the held bottom walls are the hottest: 1 K of heating elsewhere at most
+    let t = &result(&out)["thermal"]["temperature"];
+    assert_eq!(t["max"].as_f64().unwrap(), 300.0);
+    assert!(t["min"].as_f64().unwrap() > 293.15);
+}
+
 /// `design` simulated: status 2 naming the file and each of `words`, nothing
 /// written.
 fn rejected(tag: &str, design: Design, words: &[&str]) {
@@ -141,5 +177,39 @@ fn bad_honeycomb_fields_name_the_field() {
             .remove("probes.mid_bottom")
             .remove("probes.mid_top"),
         &["thermal.director", "needs a mesh with walls", "rectangle"],
+    );
+    let lit = |region: serde_json::Value| {
+        free_comb().set(
+            "illumination",
+            json!({"kind": "regions", "regions": ["walls", region]}),
+        )
+    };
+    rejected(
+        "region-range-reversed",
+        lit(json!({"set": "walls_top", "x": [40.0, 20.0]})),
+        &["illumination.regions[1].x", "x0 < x1"],
+    );
+    rejected(
+        "region-range-empty",
+        lit(json!({"set": "walls_top", "x": [0.0, 1.0]})),
+        &["illumination.regions[1].x", "holds no cell of 'walls_top'"],
+    );
+    rejected(
+        "region-set-unknown",
+        lit(json!({"set": "walls_up", "x": [0.0, 33.0]})),
+        &["illumination.regions[1]", "walls_up"],
+    );
+    rejected(
+        "region-field-unknown",
+        lit(json!({"set": "walls_top", "y": [0.0, 33.0]})),
+        &["illumination", "{\"set\": NAME, \"x\": [x0, x1]}"],
+    );
+    rejected(
+        "fixed-set-unknown",
+        free_comb().set(
+            "thermal.heat.fixed",
+            json!([{"set": "walls_up", "temperature": 300.0}]),
+        ),
+        &["thermal.heat.fixed[0].set", "walls_up", "walls_top"],
     );
 }

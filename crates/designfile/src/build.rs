@@ -207,13 +207,38 @@ pub fn illumination(
         }
         Illumination::Regions { regions, level } => {
             let mut levels = vec![0.0; n];
-            for name in regions {
-                let cells = mesh.element_sets.get(name).ok_or_else(|| DesignError::Invalid {
+            let centroids = mesh.cell_centroids();
+            for (i, region) in regions.iter().enumerate() {
+                let name = region.name();
+                let bad = |field: String, msg: String| DesignError::Invalid {
                     file: design.source.clone().unwrap_or_default(),
-                    field: "illumination.regions".into(),
-                    msg: format!("the mesh has no element set '{name}'"),
+                    field,
+                    msg,
+                };
+                let cells = mesh.element_sets.get(name).ok_or_else(|| {
+                    bad(
+                        "illumination.regions".into(),
+                        format!("the mesh has no element set '{name}'"),
+                    )
                 })?;
-                for &c in cells {
+                let within = |c: &usize| match region.x_range() {
+                    None => true,
+                    Some([x0, x1]) => (x0..=x1).contains(&centroids[*c][0]),
+                };
+                let lit: Vec<usize> = cells.iter().copied().filter(within).collect();
+                if let (true, Some([x0, x1])) = (lit.is_empty(), region.x_range()) {
+                    let (lo, hi) = cells.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |m, &c| {
+                        (m.0.min(centroids[c][0]), m.1.max(centroids[c][0]))
+                    });
+                    return Err(bad(
+                        format!("illumination.regions[{i}].x"),
+                        format!(
+                            "[{x0}, {x1}] holds no cell of '{name}' (its cells' centroids lie \
+                             at {lo:.6} <= x <= {hi:.6})"
+                        ),
+                    ));
+                }
+                for c in lit {
                     levels[c] = *level;
                 }
             }

@@ -372,7 +372,14 @@ fn describe(d: &Design) -> String {
         Illumination::Regions { regions, level } => format!(
             "level {} on the element set(s) {}, 0 elsewhere",
             num(*level),
-            regions.join(", ")
+            regions
+                .iter()
+                .map(|r| match r.x_range() {
+                    None => r.name().to_string(),
+                    Some([x0, x1]) => format!("{} at {} <= x <= {}", r.name(), num(x0), num(x1)),
+                })
+                .collect::<Vec<_>>()
+                .join(", ")
         ),
     };
     let _ = writeln!(w, "illumination: {illum}");

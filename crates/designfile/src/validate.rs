@@ -458,6 +458,20 @@ fn validate_rest(c: &Checker, d: &Design, h_e: f64) -> Check {
                     format!("must be in [0, 1] (got {})", num(*level)),
                 );
             }
+            for (i, r) in regions.iter().enumerate() {
+                if let Some([x0, x1]) = r.x_range() {
+                    if !(x0.is_finite() && x1.is_finite() && x0 < x1) {
+                        return c.fail(
+                            format!("illumination.regions[{i}].x"),
+                            format!(
+                                "must be [x0, x1] with finite x0 < x1 (got [{}, {}])",
+                                num(x0),
+                                num(x1)
+                            ),
+                        );
+                    }
+                }
+            }
             if regions.is_empty() {
                 return c.fail("illumination.regions", "must name at least one element set");
             }

@@ -486,12 +486,42 @@ pub enum Illumination {
     /// A pattern.csv, relative to the design file's folder.
     File { path: PathBuf },
     /// `level` on the cells of the named element sets (a Gmsh physical surface, the
-    /// honeycomb's `walls` or `solid`), 0 elsewhere.
+    /// honeycomb's `walls` or `solid`), each whole or restricted to an x-range, 0 elsewhere.
     Regions {
-        regions: Vec<String>,
+        regions: Vec<Region>,
         #[serde(default = "full_level")]
         level: f64,
     },
+}
+
+/// An element set of `regions` illumination: its name (all its cells), or
+/// `{"set": NAME, "x": [x0, x1]}`, its cells whose centroid has x0 ≤ x ≤ x1.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(
+    untagged,
+    deny_unknown_fields,
+    expecting = "an element set's name, or {\"set\": NAME, \"x\": [x0, x1]}"
+)]
+pub enum Region {
+    Set(String),
+    Within { set: String, x: [f64; 2] },
+}
+
+impl Region {
+    /// The element set's name.
+    pub fn name(&self) -> &str {
+        match self {
+            Region::Set(name) | Region::Within { set: name, .. } => name,
+        }
+    }
+
+    /// The x-range its cells' centroids are restricted to, if any.
+    pub fn x_range(&self) -> Option<[f64; 2]> {
+        match self {
+            Region::Set(_) => None,
+            Region::Within { x, .. } => Some(*x),
+        }
+    }
 }
 
 fn full_level() -> f64 {

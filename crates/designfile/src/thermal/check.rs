@@ -127,15 +127,21 @@ fn thermal(f: &Fields, d: &Design, t: &Thermal) -> Check {
         }
     }
     let names = d.geometry.node_set_names();
+    let elements = d.geometry.element_set_names().unwrap_or_default();
     for (i, fixed) in h.fixed.iter().enumerate() {
         let field = format!("thermal.heat.fixed[{i}]");
         f.temperature(&format!("{field}.temperature"), fixed.temperature)?;
         if let Some(names) = &names {
-            if !names.contains(&fixed.set) {
+            if !names.contains(&fixed.set) && !elements.contains(&fixed.set) {
+                let sets = if elements.is_empty() {
+                    String::new()
+                } else {
+                    format!(", its element sets {}", elements.join(", "))
+                };
                 return f.fail(
                     &format!("{field}.set"),
                     format!(
-                        "the mesh has no node set '{}' (its node sets are {})",
+                        "the mesh has no node set '{}' (its node sets are {}{sets})",
                         fixed.set,
                         names.join(", ")
                     ),

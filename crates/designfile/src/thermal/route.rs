@@ -341,6 +341,22 @@ fn thermal_strain(design: &Design, t: &Thermal) -> Result<ThermalStrain, DesignE
         .map_err(|e| bad("thermal.stretch", e))
 }
 
+/// The nodes of the node set `name`, or else of the cells of the element set `name` (each
+/// node once, in increasing order); None if the mesh has neither.
+fn set_nodes(mesh: &Mesh, name: &str) -> Option<Vec<usize>> {
+    if let Some(nodes) = mesh.node_sets.get(name) {
+        return Some(nodes.clone());
+    }
+    let cells = mesh.element_sets.get(name)?;
+    let mut nodes: Vec<usize> = cells
+        .iter()
+        .flat_map(|&c| mesh.cells[c].iter().copied())
+        .collect();
+    nodes.sort_unstable();
+    nodes.dedup();
+    Some(nodes)
+}
+
 /// The heat problem in design lengths (k s, h_c s² with s the unit in metres) with the
 /// fixed temperatures on the named node sets of the mesh.
 fn heat_model(design: &Design, t: &Thermal, model: &ShellModel) -> Result<HeatModel, RouteError> {
@@ -355,7 +371,7 @@ fn heat_model(design: &Design, t: &Thermal, model: &ShellModel) -> Result<HeatMo
     let mesh = &model.mesh;
     let mut held = Vec::with_capacity(fixed.len());
     for (i, f) in fixed.iter().enumerate() {
-        let nodes = mesh.node_sets.get(&f.set).ok_or_else(|| {
+        let nodes = set_nodes(mesh, &f.set).ok_or_else(|| {
             let names: Vec<&str> = mesh.node_sets.keys().map(String::as_str).collect();
             invalid(
                 design,
@@ -368,7 +384,7 @@ fn heat_model(design: &Design, t: &Thermal, model: &ShellModel) -> Result<HeatMo
             )
         })?;
         held.push(FixedTemperature {
-            nodes: nodes.clone(),
+            nodes,
             temperature: f.temperature,
         });
     }

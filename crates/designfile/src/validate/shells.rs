@@ -194,8 +194,8 @@ pub(crate) fn set_names(
         c.fail(field, msg)
     };
     if let Illumination::Regions { regions, .. } = &d.illumination {
-        for (i, name) in regions.iter().enumerate() {
-            region(format!("illumination.regions[{i}]"), name)?;
+        for (i, r) in regions.iter().enumerate() {
+            region(format!("illumination.regions[{i}]"), r.name())?;
         }
     }
     if let Some(domain) = &d.domain {
