@@ -305,6 +305,14 @@ fn describe(d: &Design) -> String {
                     vec_str(at)
                 )
             }
+            Load::Gravity {
+                density,
+                acceleration,
+            } => format!(
+                "self-weight of density {} under the acceleration {} (lumped to the nodes)",
+                num(*density),
+                vec_str(acceleration)
+            ),
         };
         let _ = writeln!(w, "{label} {t}");
     }
@@ -364,7 +372,14 @@ fn describe(d: &Design) -> String {
         Illumination::Regions { regions, level } => format!(
             "level {} on the element set(s) {}, 0 elsewhere",
             num(*level),
-            regions.join(", ")
+            regions
+                .iter()
+                .map(|r| match r.x_range() {
+                    None => r.name().to_string(),
+                    Some([x0, x1]) => format!("{} at {} <= x <= {}", r.name(), num(x0), num(x1)),
+                })
+                .collect::<Vec<_>>()
+                .join(", ")
         ),
     };
     let _ = writeln!(w, "illumination: {illum}");

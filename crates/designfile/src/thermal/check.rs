@@ -11,7 +11,7 @@ use crate::error::DesignError;
 use crate::format::num;
 use crate::schema::{Design, Illumination, Objective};
 
-use super::{Order, Stretch, Thermal, ThicknessProfile};
+use super::{Order, Stretch, Thermal, ThermalDirector, ThicknessProfile};
 use lce_fem::thermal::MAX_THICKNESS_POINTS;
 
 type Check = Result<(), DesignError>;
@@ -124,6 +124,16 @@ fn optimised(f: &Fields, d: &Design, t: &Thermal) -> Check {
 
 fn thermal(f: &Fields, d: &Design, t: &Thermal) -> Check {
     f.range("thermal.director_deg", t.director_deg, "finite", |_| true)?;
+    if t.director == Some(ThermalDirector::AlongWalls) && d.geometry.honeycomb_spec().is_none() {
+        return f.fail(
+            "thermal.director",
+            format!(
+                "'along_walls' needs a mesh with walls (geometry kind honeycomb; this geometry \
+                 is '{}'): use director_deg",
+                d.geometry.kind_name()
+            ),
+        );
+    }
     f.temperature("thermal.reference_temperature", t.reference_temperature)?;
     order(f, &t.order)?;
     if let Stretch::Linear { slope, offset } = t.stretch {
@@ -158,15 +168,21 @@ fn thermal(f: &Fields, d: &Design, t: &Thermal) -> Check {
         }
     }
     let names = d.geometry.node_set_names();
+    let elements = d.geometry.element_set_names().unwrap_or_default();
     for (i, fixed) in h.fixed.iter().enumerate() {
         let field = format!("thermal.heat.fixed[{i}]");
         f.temperature(&format!("{field}.temperature"), fixed.temperature)?;
         if let Some(names) = &names {
-            if !names.contains(&fixed.set) {
+            if !names.contains(&fixed.set) && !elements.contains(&fixed.set) {
+                let sets = if elements.is_empty() {
+                    String::new()
+                } else {
+                    format!(", its element sets {}", elements.join(", "))
+                };
                 return f.fail(
                     &format!("{field}.set"),
                     format!(
-                        "the mesh has no node set '{}' (its node sets are {})",
+                        "the mesh has no node set '{}' (its node sets are {}{sets})",
                         fixed.set,
                         names.join(", ")
                     ),

@@ -8,6 +8,7 @@ use std::sync::Arc;
 
 use lce_fem::heat::{Absorption, Conduction, FixedTemperature, HeatBalance, HeatError};
 use lce_fem::heat::{HeatModel, SteadyHeat};
+use lce_fem::mesh::Mesh;
 use lce_fem::model::{NodalLoad, ShellModel, Support, SupportKind};
 use lce_fem::multilevel::EquilibriumSolver;
 use lce_fem::section::{Material, PlaneStressSection};
@@ -22,7 +23,7 @@ use crate::build::{self, Built};
 use crate::error::DesignError;
 use crate::schema::Design;
 
-use super::{Heat, Order, Stretch, Thermal, ThicknessProfile};
+use super::{Heat, Order, Stretch, Thermal, ThermalDirector, ThicknessProfile};
 
 /// Why the thermal route of a design cannot be built or its temperature solved.
 #[derive(Debug, thiserror::Error)]
@@ -147,14 +148,25 @@ pub fn thermal_shell(design: &Design) -> Result<ThermalShell, RouteError> {
         thickness: design.geometry.thickness(),
     };
     let (supports, loads) = supports_and_loads(&light.model);
-    let model = ShellModel::with_physics(
-        light.model.mesh.clone(),
-        Arc::new(section),
-        Arc::new(thermal_source(design, t, strain)?),
-        t.director_deg,
-        &supports,
-        &loads,
-    )?;
+    let source = Arc::new(thermal_source(design, t, strain)?);
+    let model = match t.director {
+        None => ShellModel::with_physics(
+            light.model.mesh.clone(),
+            Arc::new(section),
+            source,
+            t.director_deg,
+            &supports,
+            &loads,
+        )?,
+        Some(ThermalDirector::AlongWalls) => ShellModel::with_physics_cell_directors(
+            light.model.mesh.clone(),
+            Arc::new(section),
+            source,
+            &wall_directors(design, t, &light.model.mesh)?,
+            &supports,
+            &loads,
+        )?,
+    };
     let heat = heat_model(design, t, &model)?;
     let solver = EquilibriumSolver::new(&model, build::newton_settings(design))?;
     Ok(ThermalShell {
@@ -334,6 +346,38 @@ fn supports_and_loads(model: &ShellModel) -> (Vec<Support>, Vec<NodalLoad>) {
     (supports, loads)
 }
 
+/// The director of each cell of a honeycomb for `thermal.director = along_walls`
+/// (docs/design-files.md, "thermal"): a wall triangle's along its wall
+/// (`Mesh::honeycomb_with_directors`), a solid cell's at `director_deg` from x.
+fn wall_directors(
+    design: &Design,
+    t: &Thermal,
+    mesh: &Mesh,
+) -> Result<Vec<Vector3<f64>>, DesignError> {
+    let field = "thermal.director";
+    let spec = design
+        .geometry
+        .honeycomb_spec()
+        .ok_or_else(|| invalid(design, field, "'along_walls' needs a honeycomb geometry"))?;
+    let (walls, directions) =
+        Mesh::honeycomb_with_directors(&spec).map_err(|e| invalid(design, "geometry", e))?;
+    if walls.n_cells() != mesh.n_cells() {
+        return Err(invalid(
+            design,
+            field,
+            "the honeycomb's walls do not match the design's mesh",
+        ));
+    }
+    let (sin, cos) = t.director_deg.to_radians().sin_cos();
+    Ok(directions
+        .iter()
+        .map(|d| match d {
+            Some([x, y]) => Vector3::new(*x, *y, 0.0),
+            None => Vector3::new(cos, sin, 0.0),
+        })
+        .collect())
+}
+
 /// The order law, stretch law and T_ref of the section (docs/theory.md §10–11).
 fn thermal_strain(design: &Design, t: &Thermal) -> Result<ThermalStrain, DesignError> {
     let bad = |field: &str, e: NematicError| invalid(design, field, e);
@@ -379,6 +423,22 @@ fn thermal_source(
     }
 }
 
+/// The nodes of the node set `name`, or else of the cells of the element set `name` (each
+/// node once, in increasing order); None if the mesh has neither.
+fn set_nodes(mesh: &Mesh, name: &str) -> Option<Vec<usize>> {
+    if let Some(nodes) = mesh.node_sets.get(name) {
+        return Some(nodes.clone());
+    }
+    let cells = mesh.element_sets.get(name)?;
+    let mut nodes: Vec<usize> = cells
+        .iter()
+        .flat_map(|&c| mesh.cells[c].iter().copied())
+        .collect();
+    nodes.sort_unstable();
+    nodes.dedup();
+    Some(nodes)
+}
+
 /// The heat problem in design lengths (k s, h_c s² with s the unit in metres) with the
 /// fixed temperatures on the named node sets of the mesh.
 fn heat_model(design: &Design, t: &Thermal, model: &ShellModel) -> Result<HeatModel, RouteError> {
@@ -393,7 +453,7 @@ fn heat_model(design: &Design, t: &Thermal, model: &ShellModel) -> Result<HeatMo
     let mesh = &model.mesh;
     let mut held = Vec::with_capacity(fixed.len());
     for (i, f) in fixed.iter().enumerate() {
-        let nodes = mesh.node_sets.get(&f.set).ok_or_else(|| {
+        let nodes = set_nodes(mesh, &f.set).ok_or_else(|| {
             let names: Vec<&str> = mesh.node_sets.keys().map(String::as_str).collect();
             invalid(
                 design,
@@ -406,7 +466,7 @@ fn heat_model(design: &Design, t: &Thermal, model: &ShellModel) -> Result<HeatMo
             )
         })?;
         held.push(FixedTemperature {
-            nodes: nodes.clone(),
+            nodes,
             temperature: f.temperature,
         });
     }
