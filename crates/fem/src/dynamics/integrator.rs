@@ -8,8 +8,10 @@ use nalgebra::Vector3;
 use super::alpha::GeneralisedAlpha;
 use super::coupling::translations;
 use super::inertia::Inertia;
+use super::light::{FixedLight, LightField};
 use super::schedule::LoadSchedule;
-use super::step::{DynamicStep, EffectiveMatrix, Setup};
+use super::setup::Setup;
+use super::step::{DynamicStep, EffectiveMatrix};
 use super::{DynamicsError, DynamicsSettings, Energies, StepControl};
 use crate::assembly::{Assembler, TangentForm};
 use crate::contact::{Contact, ContactOutput, RigidContact};
@@ -38,6 +40,11 @@ pub struct Motion {
     pub(super) stiffness: Option<Vec<f64>>,
     /// What the contact did at this time (None without contact).
     pub contact: Option<ContactOutput>,
+    /// The light field's level I_c of each design cell at this time (for a step's end, on
+    /// the configuration at its start).
+    pub light: Vec<f64>,
+    /// The effective level s_c of each design cell, the actuation (I_c without kinetics).
+    pub levels: Vec<f64>,
 }
 
 /// What one accepted step did, for progress reports.
@@ -90,7 +97,8 @@ impl<'m> Dynamics<'m> {
         schedule: Box<dyn LoadSchedule>,
         settings: DynamicsSettings,
     ) -> Result<Self, DynamicsError> {
-        Self::build(model, illumination, schedule, settings, None)
+        let (light, schedule) = fixed_light(illumination, schedule);
+        Self::build(model, light, 0.0, schedule, settings, None)
     }
 
     /// The same dynamics with the nodes in frictional contact with a rigid plane
@@ -105,22 +113,41 @@ impl<'m> Dynamics<'m> {
         settings: DynamicsSettings,
         contact: &RigidContact,
     ) -> Result<Self, DynamicsError> {
-        Self::build(model, illumination, schedule, settings, Some(contact))
+        let (light, schedule) = fixed_light(illumination, schedule);
+        Self::build(model, light, 0.0, schedule, settings, Some(contact))
+    }
+
+    /// The dynamics of `model` under the light field `light` (docs/theory.md §14, "Light from a
+    /// direction": its levels at t_{n+1} on the configuration at t_n, held over the step's
+    /// Newton iterations) with the strain's response time `response_time` τ ≥ 0 ("Kinetics of
+    /// the strain": τ = 0, the strain follows the light; τ > 0, it starts from zero), the
+    /// external loads scaled by `loads` λ(t), and, if `contact` is given, the nodes in
+    /// frictional contact with a rigid plane, as in `with_contact`. The fixed pattern of
+    /// `new` is `FixedLight`, with which this is `new` (or `with_contact`) at τ = 0.
+    pub fn with_light(
+        model: &'m ShellModel,
+        light: Box<dyn LightField>,
+        response_time: f64,
+        loads: Box<dyn LoadSchedule>,
+        settings: DynamicsSettings,
+        contact: Option<&RigidContact>,
+    ) -> Result<Self, DynamicsError> {
+        Self::build(model, light, response_time, loads, settings, contact)
     }
 
     fn build(
         model: &'m ShellModel,
-        illumination: &[f64],
+        light: Box<dyn LightField>,
+        response_time: f64,
         schedule: Box<dyn LoadSchedule>,
         settings: DynamicsSettings,
         contact: Option<&RigidContact>,
     ) -> Result<Self, DynamicsError> {
-        if illumination.len() != model.n_cells() {
-            return Err(FemError::IlluminationLength {
-                expected: model.n_cells(),
-                got: illumination.len(),
-            }
-            .into());
+        light.check(model)?;
+        if !(response_time >= 0.0 && response_time.is_finite()) {
+            return Err(DynamicsError::InvalidSettings(format!(
+                "the response time of the strain must be ≥ 0 (got {response_time})"
+            )));
         }
         settings.steps.validate()?;
         if model.node_frames.iter().any(Option::is_some) {
@@ -176,7 +203,8 @@ impl<'m> Dynamics<'m> {
             .sum::<f64>()
             .sqrt();
         let setup = Setup {
-            illumination: illumination.to_vec(),
+            light,
+            response_time,
             schedule,
             gravity_force: inertia.gravity_force(model),
             inertia_norm: norm(&inertia.equation_masses(model)),
@@ -193,7 +221,7 @@ impl<'m> Dynamics<'m> {
             &mut assembler,
             contact.as_mut(),
             0.0,
-            ShellState::reference(&model.mesh),
+            (ShellState::reference(&model.mesh), None),
             vec![0.0; NODE_DOFS * model.mesh.n_nodes()],
         )?;
         Ok(Dynamics {
@@ -213,7 +241,8 @@ impl<'m> Dynamics<'m> {
     /// Restart at `time` from `state` with the velocities `velocity` (six per node:
     /// translational and spatial angular; those of fixed DOFs are taken as zero), with the
     /// consistent acceleration a = M⁻¹(λ f_ext + f_g − f_int − C v + f_c) (f_c the tractions
-    /// of a consistent start, with contact) and the works reset to zero.
+    /// of a consistent start, with contact) and the works reset to zero. With kinetics
+    /// (τ > 0) the strain keeps the levels of the current motion.
     pub fn start(
         &mut self,
         time: f64,
@@ -226,7 +255,7 @@ impl<'m> Dynamics<'m> {
             &mut self.assembler,
             self.contact.as_mut(),
             time,
-            state,
+            (state, Some(&self.motion.levels)),
             velocity,
         )?;
         Ok(())
@@ -261,6 +290,7 @@ impl<'m> Dynamics<'m> {
     /// The problem of a step of length `h` from the current motion, for a Newton driver of
     /// the caller's (the integrator builds the same for each of its steps).
     pub fn step_problem(&mut self, h: f64) -> DynamicStep<'_> {
+        let loads = self.setup.step_loads(self.model, &self.motion, h);
         DynamicStep::new(
             self.model,
             &self.setup,
@@ -268,7 +298,7 @@ impl<'m> Dynamics<'m> {
             &mut self.matrix,
             &self.motion,
             self.contact.as_ref(),
-            h,
+            (loads, h),
         )
     }
 
@@ -288,6 +318,7 @@ impl<'m> Dynamics<'m> {
             c.begin_step();
         }
         let mut state = self.motion.state.clone();
+        let loads = self.setup.step_loads(self.model, &self.motion, h);
         let (mut iterations, mut updates) = (0, 0);
         loop {
             updates += 1;
@@ -298,7 +329,7 @@ impl<'m> Dynamics<'m> {
                 &mut self.matrix,
                 &self.motion,
                 self.contact.as_ref(),
-                h,
+                (loads.clone(), h),
             );
             let start = Start::Warm {
                 state,
@@ -409,17 +440,30 @@ impl<'m> Dynamics<'m> {
     }
 }
 
+/// The fixed light of `Dynamics::new`, whose schedule also scales the external loads.
+fn fixed_light(
+    illumination: &[f64],
+    schedule: Box<dyn LoadSchedule>,
+) -> (Box<dyn LightField>, Box<dyn LoadSchedule>) {
+    let schedule: std::sync::Arc<dyn LoadSchedule> = schedule.into();
+    let light = FixedLight {
+        illumination: illumination.to_vec(),
+        schedule: schedule.clone(),
+    };
+    (Box::new(light), Box::new(move |t: f64| schedule.factor(t)))
+}
+
 /// The motion at `time` in `state` with `velocity`: the forces there, the consistent
 /// acceleration a = M⁻¹(λ f_ext + f_g − f_int − C v + f_c) on the free DOFs, f_c the tractions
 /// of a consistent start of `contact` (`Contact::start`), and the energies with no work done
-/// yet.
+/// yet; the strain's levels are those `held` with kinetics (`Setup::start_loads`).
 fn initial_motion(
     model: &ShellModel,
     setup: &Setup,
     assembler: &mut Assembler,
     contact: Option<&mut Contact>,
     time: f64,
-    state: ShellState,
+    (state, held): (ShellState, Option<&[f64]>),
     mut velocity: Vec<f64>,
 ) -> Result<Motion, DynamicsError> {
     let n = model.mesh.n_nodes();
@@ -434,8 +478,8 @@ fn initial_motion(
         }
     }
     let need_stiffness = setup.damping.stiffness != 0.0;
-    let (scales, external) = setup.loads_at(model, time);
-    let ev = assembler.evaluate(model, &state, &scales, 0.0, need_stiffness);
+    let loads = setup.start_loads(model, time, &state, held);
+    let ev = assembler.evaluate(model, &state, &loads.scales, 0.0, need_stiffness);
     let stiffness = need_stiffness.then(|| assembler.matrix().val().to_vec());
     let v: Vec<f64> = setup.dof_of.iter().map(|&dof| velocity[dof]).collect();
     let kv = match &stiffness {
@@ -449,7 +493,7 @@ fn initial_motion(
     let mut force = vec![0.0; NODE_DOFS * n];
     for (eq, &dof) in setup.dof_of.iter().enumerate() {
         let m = setup.inertia.dof_inertia(dof);
-        force[dof] = external[eq] + setup.gravity_force[eq]
+        force[dof] = loads.external[eq] + setup.gravity_force[eq]
             - ev.residual[eq]
             - setup.damping.mass * m * v[eq]
             - setup.damping.stiffness * kv[eq];
@@ -488,8 +532,10 @@ fn initial_motion(
         acceleration,
         energies,
         internal: ev.residual,
-        external,
+        external: loads.external,
         stiffness,
         contact,
+        light: loads.light,
+        levels: loads.levels,
     })
 }

@@ -1,6 +1,8 @@
 //! Implicit dynamics of the corotational shell (docs/theory.md §14): lumped inertia
 //! (`inertia`), the generalised-α scheme (`alpha`), one time step as a `NonlinearProblem`
-//! that the Newton driver solves (`step`), load schedules λ(t) (`schedule`), the forces of
+//! that the Newton driver solves (`step`), what stays fixed over a run and the loads of a time
+//! (`setup`), the light of each cell at a time on the current configuration and the kinetics
+//! of the strain (`light`), self-shadowing (`shadow`), load schedules λ(t) (`schedule`), the forces of
 //! frictional contact with a rigid plane in a step (`coupling`, docs/theory.md §15) and the
 //! integrator that steps in time with adaptive step sizes and the Uzawa iterations of contact
 //! (`integrator`).
@@ -9,7 +11,10 @@ mod alpha;
 mod coupling;
 mod inertia;
 mod integrator;
+mod light;
 mod schedule;
+mod setup;
+pub mod shadow;
 mod step;
 
 use nalgebra::Vector3;
@@ -18,6 +23,7 @@ use thiserror::Error;
 pub use alpha::GeneralisedAlpha;
 pub use inertia::Inertia;
 pub use integrator::{Dynamics, Motion, StepReport};
+pub use light::{DirectionalLight, FixedLight, LightField, LightRegion};
 pub use schedule::{LoadSchedule, RampHoldRamp};
 pub use step::DynamicStep;
 

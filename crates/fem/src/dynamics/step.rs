@@ -9,48 +9,14 @@ use nalgebra::{Matrix3, Vector3};
 use super::alpha::GeneralisedAlpha;
 use super::coupling::add_contact;
 use super::inertia::Inertia;
-use super::schedule::LoadSchedule;
-use super::{Motion, Rayleigh};
+use super::setup::{Loads, Setup};
+use super::Motion;
 use crate::assembly::{Assembler, TangentForm};
 use crate::contact::Contact;
 use crate::model::{ShellModel, ShellState, NODE_DOFS};
 use crate::nonlinear::{norm, NonlinearProblem, Residual};
 use crate::rotation::{inverse_tangent, log_so3};
 use crate::statics::shell_correction_limit;
-
-/// What stays fixed over a run: the light, the load schedule, the inertia, the scheme, the
-/// damping, the gravity load and the scales of the round-off floor.
-pub(super) struct Setup {
-    pub illumination: Vec<f64>,
-    pub schedule: Box<dyn LoadSchedule>,
-    pub inertia: Inertia,
-    pub scheme: GeneralisedAlpha,
-    pub damping: Rayleigh,
-    /// m_a g over the equations.
-    pub gravity_force: Vec<f64>,
-    /// The global DOF of each equation.
-    pub dof_of: Vec<usize>,
-    /// max(|X|max, element size), the size of the coordinates whose round-off enters r.
-    pub position_scale: f64,
-    /// √(Σ_e |K̄_e|²).
-    pub stiffness_scale: f64,
-    /// √(Σ m²) of the mass matrix's diagonal over the equations.
-    pub inertia_norm: f64,
-}
-
-impl Setup {
-    /// The element actuation scales λ(t) I_e and the external load λ(t) f_ext over the
-    /// equations at time `time`.
-    pub fn loads_at(&self, model: &ShellModel, time: f64) -> (Vec<f64>, Vec<f64>) {
-        let factor = self.schedule.factor(time);
-        let scales = model.element_scales(&self.illumination, factor);
-        let mut external = vec![0.0; model.n_equations];
-        for (eq, &dof) in external.iter_mut().zip(&self.dof_of) {
-            *eq = factor * model.external[dof];
-        }
-        (scales, external)
-    }
-}
 
 /// The velocities, accelerations and coordinate increments at the end of a step, over all
 /// DOFs (zero on the fixed ones), and the incremental rotation vector of each node.
@@ -304,9 +270,8 @@ pub struct DynamicStep<'a> {
     matrix: &'a mut EffectiveMatrix,
     start: &'a Motion,
     h: f64,
-    /// Actuation scales and external load at t_{n+1}.
-    scales: Vec<f64>,
-    external: Vec<f64>,
+    /// The light, levels, actuation scales and external load at t_{n+1}.
+    loads: Loads,
     /// r(q_p), once a load factor below 1 has asked for it.
     predictor_residual: Option<Vec<f64>>,
     last: Option<Evaluated>,
@@ -329,11 +294,11 @@ impl<'a> DynamicStep<'a> {
         matrix: &'a mut EffectiveMatrix,
         start: &'a Motion,
         contact: Option<&'a Contact>,
-        h: f64,
+        (loads, h): (Loads, f64),
     ) -> Self {
-        let (scales, external) = setup.loads_at(model, start.time + h);
         let af = setup.scheme.alpha_f;
-        let applied: Vec<f64> = external
+        let applied: Vec<f64> = loads
+            .external
             .iter()
             .zip(&start.external)
             .map(|(e1, e0)| (1.0 - af) * e1 + af * e0)
@@ -361,8 +326,7 @@ impl<'a> DynamicStep<'a> {
             matrix,
             start,
             h,
-            scales,
-            external,
+            loads,
             predictor_residual: None,
             last: None,
             tangent_at: None,
@@ -377,7 +341,7 @@ impl<'a> DynamicStep<'a> {
         let (am, af) = (s.scheme.alpha_m, s.scheme.alpha_f);
         let ev = self
             .assembler
-            .evaluate(model, state, &self.scales, 0.0, tangent);
+            .evaluate(model, state, &self.loads.scales, 0.0, tangent);
         let end = EndOfStep::new(model, &s.scheme, self.start, state, self.h);
         let start = self.start;
         let mut velocity = vec![0.0; model.n_equations];
@@ -390,7 +354,7 @@ impl<'a> DynamicStep<'a> {
             inertia_force[eq] = s.inertia.dof_inertia(dof) * (a + s.damping.mass * v);
             residual[eq] =
                 inertia_force[eq] + (1.0 - af) * ev.residual[eq] + af * start.internal[eq]
-                    - ((1.0 - af) * self.external[eq] + af * start.external[eq])
+                    - ((1.0 - af) * self.loads.external[eq] + af * start.external[eq])
                     - s.gravity_force[eq];
         }
         let mut floor = (1.0 - af) * ev.element_force_norm
@@ -461,9 +425,9 @@ impl<'a> DynamicStep<'a> {
         let (internal, elastic) = match (cached, tangent_kept) {
             (Some(e), true) => (e.internal, e.energy),
             _ => {
-                let ev = self
-                    .assembler
-                    .evaluate(model, &state, &self.scales, 0.0, need_stiffness);
+                let ev =
+                    self.assembler
+                        .evaluate(model, &state, &self.loads.scales, 0.0, need_stiffness);
                 (ev.residual, ev.energy)
             }
         };
@@ -476,7 +440,7 @@ impl<'a> DynamicStep<'a> {
         let mut velocity = vec![0.0; model.n_equations];
         for (eq, &dof) in s.dof_of.iter().enumerate() {
             let d = end.increment[dof];
-            external_work += d * 0.5 * (self.external[eq] + start.external[eq]);
+            external_work += d * 0.5 * (self.loads.external[eq] + start.external[eq]);
             velocity[eq] = (1.0 - af) * end.velocity[dof] + af * start.velocity[dof];
             damping_work += d * s.damping.mass * s.inertia.dof_inertia(dof) * velocity[eq];
         }
@@ -509,9 +473,11 @@ impl<'a> DynamicStep<'a> {
             acceleration: end.acceleration,
             energies,
             internal,
-            external: self.external,
+            external: self.loads.external,
             stiffness,
             contact: None,
+            light: self.loads.light,
+            levels: self.loads.levels,
         }
     }
 }

@@ -1,0 +1,304 @@
+//! The light of a dynamic run (docs/theory.md §14, "Light from a direction" and "Kinetics of
+//! the strain"): the exposure max(0, −n·l) of a tilted plate, self-shadowing of a folded sheet
+//! and of a closed band counted against their geometry, the lit sector of a rotated band, and
+//! the first-order response of the strain.
+
+use std::f64::consts::PI;
+use std::sync::Arc;
+
+use lce_fem::dynamics::shadow::{cell_geometry, visible_cells};
+use lce_fem::dynamics::{
+    DirectionalLight, Dynamics, DynamicsSettings, FixedLight, LightField, LightRegion,
+    LoadSchedule, StepControl,
+};
+use lce_fem::mesh::{CellKind, Mesh};
+use lce_fem::model::{ShellModel, ShellState};
+use lce_fem::section::{Actuation, Material, PenetrationProfile};
+use nalgebra::{Rotation3, Vector3};
+
+/// A model on `mesh`, unsupported, E = 1, Poisson ratio `poisson`, thickness `thickness`,
+/// the light's strain ε∥ = `strain` along x with a uniform profile (no bending).
+fn model(mesh: Mesh, thickness: f64, poisson: f64, strain: f64) -> ShellModel {
+    ShellModel::new(
+        mesh,
+        thickness,
+        Material {
+            young: 1.0,
+            poisson,
+        },
+        Actuation {
+            strain_parallel: strain,
+            strain_perpendicular: 0.0,
+            profile: PenetrationProfile::Uniform,
+        },
+        0.0,
+        &[],
+        &[],
+    )
+    .unwrap()
+}
+
+fn state_at(model: &ShellModel, place: impl Fn(Vector3<f64>) -> Vector3<f64>) -> ShellState {
+    let mut state = ShellState::reference(&model.mesh);
+    for x in &mut state.positions {
+        *x = place(*x);
+    }
+    state
+}
+
+fn levels(light: &dyn LightField, time: f64, model: &ShellModel, state: &ShellState) -> Vec<f64> {
+    let mut out = vec![f64::NAN; model.n_cells()];
+    light.levels(time, model, state, &mut out);
+    out
+}
+
+#[test]
+fn a_tilted_plate_has_the_cosine_exposure() {
+    let plate = model(
+        Mesh::rectangle(3.0, 2.0, 6, 4, CellKind::Quad),
+        0.1,
+        0.3,
+        0.0,
+    );
+    // light from above, along −z (not normalised on input), intensity 0.5 + t
+    let light =
+        DirectionalLight::new(Vector3::new(0.0, 0.0, -2.0), Box::new(|t: f64| 0.5 + t)).unwrap();
+    for degrees in [0.0_f64, 20.0, 55.0, 89.0, 91.0, 150.0] {
+        let theta = degrees.to_radians();
+        let tilt = Rotation3::from_axis_angle(&Vector3::y_axis(), theta);
+        let state = state_at(&plate, |x| tilt * x + Vector3::new(1.0, -2.0, 0.5));
+        let got = levels(&light, 0.25, &plate, &state);
+        let expected = 0.75 * theta.cos().max(0.0);
+        for l in &got {
+            assert!(
+                (l - expected).abs() <= 4.0 * f64::EPSILON,
+                "tilt {degrees}°: level {l}, expected {expected}"
+            );
+        }
+    }
+    // the same light on a region only: the other cells are dark
+    let region = DirectionalLight::on_regions(
+        Vector3::new(0.0, 0.0, -1.0),
+        vec![LightRegion {
+            cells: vec![0, 5],
+            intensity: Box::new(|_: f64| 1.0),
+        }],
+    )
+    .unwrap();
+    let flat = ShellState::reference(&plate.mesh);
+    let got = levels(&region, 0.0, &plate, &flat);
+    for (c, l) in got.iter().enumerate() {
+        assert_eq!(*l, if c == 0 || c == 5 { 1.0 } else { 0.0 });
+    }
+    assert!(DirectionalLight::new(Vector3::zeros(), Box::new(|_: f64| 1.0)).is_err());
+}
+
+/// A strip of 14 × 2 unit quad cells folded into a hairpin: 6 cells on the floor (z = 0), 4
+/// around a half circle of radius 4/π, 4 back on top at z = 8/π over x ∈ [2, 6].
+#[test]
+fn a_folded_sheet_shadows_the_layer_under_its_fold() {
+    let (bottom, arc, top) = (6.0, 4.0, 4.0);
+    let sheet = model(
+        Mesh::rectangle(bottom + arc + top, 2.0, 14, 2, CellKind::Quad),
+        0.1,
+        0.3,
+        0.0,
+    );
+    let r = arc / PI;
+    let fold = |p: Vector3<f64>| {
+        if p.x <= bottom {
+            p
+        } else if p.x < bottom + arc {
+            let phi = -0.5 * PI + PI * (p.x - bottom) / arc;
+            Vector3::new(bottom + r * phi.cos(), p.y, r + r * phi.sin())
+        } else {
+            Vector3::new(bottom - (p.x - bottom - arc), p.y, 2.0 * r)
+        }
+    };
+    let state = state_at(&sheet, fold);
+    let down = Vector3::new(0.0, 0.0, -1.0);
+    let visible = visible_cells(&sheet.mesh, &state.positions, &down);
+    let reference = sheet.mesh.cell_centroids();
+    let mut shadowed = 0;
+    for (c, seen) in visible.iter().enumerate() {
+        let s = reference[c][0];
+        // under the top layer, or on the lower half of the fold (seen from its upper half)
+        let expected_dark =
+            (s > bottom - top && s < bottom) || (s > bottom && s < bottom + 0.5 * arc);
+        assert_eq!(!seen, expected_dark, "cell {c} at s = {s}");
+        shadowed += usize::from(!seen);
+    }
+    assert_eq!(shadowed, 2 * (4 + 2));
+    // the levels: the floor's lit face (+z) is lit where nothing covers it; the fold's lower
+    // half faces the light but is shadowed; the top layer (turned over) faces away
+    let light = DirectionalLight::new(down, Box::new(|_: f64| 1.0)).unwrap();
+    let got = levels(&light, 0.0, &sheet, &state);
+    for (c, l) in got.iter().enumerate() {
+        let expected = if reference[c][0] < bottom - top {
+            1.0
+        } else {
+            0.0
+        };
+        assert!((l - expected).abs() < 1e-15, "cell {c}: {l} ≠ {expected}");
+    }
+}
+
+/// The reference angle of each cell's centroid about the band's axis z.
+fn reference_angles(mesh: &Mesh) -> Vec<f64> {
+    mesh.cell_centroids()
+        .iter()
+        .map(|c| c[1].atan2(c[0]))
+        .collect()
+}
+
+#[test]
+fn a_closed_band_lit_from_one_side_shadows_its_far_side() {
+    // 24 cells around (centroids at 7.5° + 15° k, none edge-on to the light), 4 along
+    let band = model(
+        Mesh::cylinder(1.0, 2.0, 360.0, 4, 24, CellKind::Quad).unwrap(),
+        0.05,
+        0.3,
+        0.0,
+    );
+    let state = ShellState::reference(&band.mesh);
+    let from_plus_x = Vector3::new(-1.0, 0.0, 0.0);
+    let visible = visible_cells(&band.mesh, &state.positions, &from_plus_x);
+    let (centroids, _) = cell_geometry(&band.mesh, &state.positions);
+    let mut dark = 0;
+    for (c, seen) in visible.iter().enumerate() {
+        assert_eq!(
+            *seen,
+            centroids[c].x > 0.0,
+            "cell {c} at {:?}",
+            centroids[c]
+        );
+        dark += usize::from(!seen);
+    }
+    assert_eq!(dark, 12 * 4);
+}
+
+#[test]
+fn a_rotated_band_has_its_lit_sector_rotated() {
+    // 36 cells around (10°, centroids at 5° + 10° k), 3 along; turned about its axis by 37°
+    // (so that no cell is edge-on) and moved
+    let band = model(
+        Mesh::cylinder(1.0, 1.5, 360.0, 3, 36, CellKind::Quad).unwrap(),
+        0.05,
+        0.3,
+        0.0,
+    );
+    let light =
+        DirectionalLight::new(Vector3::new(-1.0, 0.0, 0.0), Box::new(|_: f64| 0.8)).unwrap();
+    let angles = reference_angles(&band.mesh);
+    for degrees in [0.0_f64, 37.0, -123.0] {
+        let phi = degrees.to_radians();
+        let turn = Rotation3::from_axis_angle(&Vector3::z_axis(), phi);
+        let state = state_at(&band, |x| turn * x + Vector3::new(0.3, -0.2, 0.5));
+        let got = levels(&light, 0.0, &band, &state);
+        let mut lit = 0;
+        for (c, l) in got.iter().enumerate() {
+            // the cell at reference angle θ faces θ + φ: lit iff cos(θ + φ) > 0, at
+            // 0.8 cos(θ + φ) (its chord's normal is at its centre's angle)
+            let facing = (angles[c] + phi).cos();
+            let expected = 0.8 * facing.max(0.0);
+            assert!(
+                (l - expected).abs() < 1e-14,
+                "turned {degrees}°: cell {c} at {:.1}°: {l} ≠ {expected}",
+                angles[c].to_degrees()
+            );
+            lit += usize::from(*l > 0.0);
+        }
+        assert_eq!(lit, 18 * 3, "half the band is lit");
+    }
+}
+
+/// A free strip 20 × 2 × 0.2 of 10 × 1 cells, ν = 0, ρ = 1, E = 1, the light's strain
+/// ε∥ = 0.01 along x through the thickness (pure stretching).
+fn free_strip() -> ShellModel {
+    model(
+        Mesh::rectangle(20.0, 2.0, 10, 1, CellKind::Tri),
+        0.2,
+        0.0,
+        0.01,
+    )
+}
+
+#[test]
+fn without_kinetics_the_light_seam_is_the_fixed_pattern() {
+    let strip = free_strip();
+    let illumination: Vec<f64> = (0..strip.n_cells()).map(|c| c as f64 / 20.0).collect();
+    let schedule = |t: f64| (t / 3.0).min(1.0);
+    let settings = DynamicsSettings::new(1.0, 0.5);
+    let mut fixed = Dynamics::new(&strip, &illumination, Box::new(schedule), settings).unwrap();
+    let light = FixedLight {
+        illumination: illumination.clone(),
+        schedule: Arc::new(schedule),
+    };
+    let mut seam = Dynamics::with_light(
+        &strip,
+        Box::new(light),
+        0.0,
+        Box::new(schedule),
+        settings,
+        None,
+    )
+    .unwrap();
+    fixed.advance_to(6.0, &mut |_| {}).unwrap();
+    seam.advance_to(6.0, &mut |_| {}).unwrap();
+    let (a, b) = (fixed.motion(), seam.motion());
+    assert_eq!(a.state, b.state);
+    assert_eq!(a.velocity, b.velocity);
+    assert_eq!(a.energies, b.energies);
+    assert_eq!(a.levels, b.levels);
+    assert!(a.levels.iter().zip(&illumination).all(|(s, i)| *s == *i));
+}
+
+#[test]
+fn the_strain_relaxes_exactly_under_a_step_and_a_ramp_of_light() {
+    let strip = free_strip();
+    let n = strip.n_cells();
+    let tau = 2.0;
+    let ramp = 3.0;
+    for name in ["step", "ramp"] {
+        let schedule: Arc<dyn LoadSchedule> = match name {
+            "step" => Arc::new(|_: f64| 1.0),
+            _ => Arc::new(move |t: f64| (t / ramp).min(1.0)),
+        };
+        let light = FixedLight {
+            illumination: vec![1.0; n],
+            schedule,
+        };
+        let mut settings = DynamicsSettings::new(1.0, 0.25);
+        settings.steps = StepControl::fixed(0.25);
+        let mut d = Dynamics::with_light(
+            &strip,
+            Box::new(light),
+            tau,
+            Box::new(|_: f64| 0.0),
+            settings,
+            None,
+        )
+        .unwrap();
+        assert!(d.motion().levels.iter().all(|s| *s == 0.0));
+        let mut worst: f64 = 0.0;
+        for _ in 0..24 {
+            d.step(0.25).unwrap().expect("converged step");
+            let t = d.motion().time;
+            // τ s' = I − s, s(0) = 0: 1 − e^{−t/τ} under the step; under the ramp I = t/T up
+            // to T, (t − τ(1 − e^{−t/τ}))/T, and after it the decay toward 1 from s(T)
+            let exact = match name {
+                "step" => -(-t / tau).exp_m1(),
+                _ if t <= ramp => (t + tau * (-t / tau).exp_m1()) / ramp,
+                _ => {
+                    let at_ramp = (ramp + tau * (-ramp / tau).exp_m1()) / ramp;
+                    1.0 + (at_ramp - 1.0) * (-(t - ramp) / tau).exp()
+                }
+            };
+            for s in &d.motion().levels {
+                worst = worst.max((s - exact).abs());
+            }
+        }
+        println!("{name}: largest |s − s_exact| over 24 steps {worst:.1e}");
+        assert!(worst < 1e-14, "{name}: {worst}");
+    }
+}
