@@ -302,3 +302,102 @@ fn the_strain_relaxes_exactly_under_a_step_and_a_ramp_of_light() {
         assert!(worst < 1e-14, "{name}: {worst}");
     }
 }
+
+/// The elongation (x̄_tip − x̄_root)/L − 1 of the free strip (x̄ the mean x of an end's nodes) at each step of a run
+/// under a step of light with response time `tau`, steps of `h` up to `end`.
+fn elongation_history(strip: &ShellModel, tau: f64, h: f64, end: f64) -> Vec<(f64, f64)> {
+    let light = FixedLight {
+        illumination: vec![1.0; strip.n_cells()],
+        schedule: Arc::new(|_: f64| 1.0),
+    };
+    let mut settings = DynamicsSettings::new(1.0, h);
+    settings.steps = StepControl::fixed(h);
+    settings.newton.tolerance = 1e-12;
+    let mut d = Dynamics::with_light(
+        strip,
+        Box::new(light),
+        tau,
+        Box::new(|_: f64| 0.0),
+        settings,
+        None,
+    )
+    .unwrap();
+    let mean_x = |state: &ShellState, set: &str| {
+        let nodes = &strip.mesh.node_sets[set];
+        nodes.iter().map(|&n| state.positions[n].x).sum::<f64>() / nodes.len() as f64
+    };
+    let mut history = Vec::new();
+    let steps = (end / h).round() as usize;
+    for _ in 0..steps {
+        d.step(h).unwrap().expect("converged step");
+        let m = d.motion();
+        let x = mean_x(&m.state, "x_max") - mean_x(&m.state, "x_min");
+        history.push((m.time, x / 20.0 - 1.0));
+    }
+    history
+}
+
+/// The elongation of a free elastic bar (length L, wave speed c) under a uniform eigenstrain
+/// ε0 (1 − e^{−t/τ}) from rest: e = ε0 s(t) + Σ_{k odd} 8/(k²π²) q_k(t), the odd axial modes
+/// ω_k = kπc/L driven by −ε*'' from the velocity −ε*'(0⁺) x, q_k = ε0/(1 + ω_k²τ²)
+/// (e^{−t/τ} − cos ω_k t − ω_k τ sin ω_k t).
+fn bar_elongation(strain: f64, tau: f64, omega_1: f64, t: f64) -> f64 {
+    let mut e = -strain * (-t / tau).exp_m1();
+    for k in (1..400).step_by(2) {
+        let k = k as f64;
+        let w = k * omega_1;
+        let q = strain / (1.0 + w * w * tau * tau)
+            * ((-t / tau).exp() - (w * t).cos() - w * tau * (w * t).sin());
+        e += 8.0 / (k * k * PI * PI) * q;
+    }
+    e
+}
+
+#[test]
+fn a_free_strip_stretches_as_the_strain_relaxes() {
+    let strip = free_strip();
+    let strain = 0.01;
+    // c = √(E/ρ) = 1, first axial mode ω₁ = π c / L; τ ω₁ = 10; steps ω₁ h = 0.2, 0.1, 0.05
+    let omega_1 = PI / 20.0;
+    let tau = 10.0 / omega_1;
+    let end = tau;
+    let runs: Vec<Vec<(f64, f64)>> = [0.04, 0.02, 0.01]
+        .iter()
+        .map(|wh| elongation_history(&strip, tau, wh / omega_1, end))
+        .collect();
+    // against the bar: the mean stretch follows ε0 (1 − e^{−t/τ}); the ringing of the axial
+    // modes, of amplitude ≈ (8/π²) ε0/(τ ω₁), is the dynamics', and the discrete strip's
+    // differs from the bar's by its modes' dispersion and the scheme's phase error
+    let finest = runs.last().unwrap();
+    let mut deviation: f64 = 0.0;
+    let mut from_exponential: f64 = 0.0;
+    for &(t, e) in finest {
+        deviation = deviation.max((e - bar_elongation(strain, tau, omega_1, t)).abs());
+        from_exponential = from_exponential.max((e + strain * (-t / tau).exp_m1()).abs());
+    }
+    let ringing = 8.0 / (PI * PI) * strain / (tau * omega_1);
+    // the order in the step: the largest differences of the elongation, over the times of the
+    // coarsest run, between runs of h and h/2 and of h/2 and h/4
+    let at_coarse = |run: &[(f64, f64)], every: usize| -> Vec<(f64, f64)> {
+        run.iter().skip(every - 1).step_by(every).copied().collect()
+    };
+    let difference = |a: &[(f64, f64)], b: &[(f64, f64)]| {
+        a.iter()
+            .zip(b)
+            .map(|((ta, ea), (tb, eb))| {
+                assert!((ta - tb).abs() < 1e-9 * ta);
+                (ea - eb).abs()
+            })
+            .fold(0.0, f64::max)
+    };
+    let (coarse, middle, fine) = (&runs[0], at_coarse(&runs[1], 2), at_coarse(&runs[2], 4));
+    let ratio = difference(coarse, &middle) / difference(&middle, &fine);
+    println!(
+        "ω₁h = 0.01: |e − bar| ≤ {deviation:.2e}, |e − ε0(1 − e^(−t/τ))| ≤ {from_exponential:.2e} \
+         (ringing amplitude {ringing:.2e}); difference ratio {ratio:.3} (order {:.2})",
+        ratio.log2()
+    );
+    assert!(from_exponential < 1.2 * ringing, "{from_exponential}");
+    assert!(deviation < 0.2 * ringing, "{deviation}");
+    assert!(ratio.log2() > 1.8 && ratio.log2() < 2.3, "{ratio}");
+}
