@@ -401,3 +401,134 @@ fn a_free_strip_stretches_as_the_strain_relaxes() {
     assert!(deviation < 0.2 * ringing, "{deviation}");
     assert!(ratio.log2() > 1.8 && ratio.log2() < 2.3, "{ratio}");
 }
+
+/// Whether the ray from `origin` toward the light (along −l) meets the triangle (a, b, c)
+/// beyond `tolerance`: Möller–Trumbore, by every triangle, for comparison with the grid.
+fn ray_meets(
+    origin: &Vector3<f64>,
+    l: &Vector3<f64>,
+    [a, b, c]: [Vector3<f64>; 3],
+    tolerance: f64,
+) -> bool {
+    let d = -l;
+    let (e1, e2) = (b - a, c - a);
+    let p = d.cross(&e2);
+    let det = e1.dot(&p);
+    if det.abs() < 1e-14 {
+        return false;
+    }
+    let s = origin - a;
+    let u = s.dot(&p) / det;
+    let q = s.cross(&e1);
+    let v = d.dot(&q) / det;
+    let t = e2.dot(&q) / det;
+    u >= 0.0 && v >= 0.0 && u + v <= 1.0 && t > tolerance
+}
+
+#[test]
+fn the_shadow_grid_agrees_with_testing_every_triangle() {
+    // a wavy sheet of 24 × 16 cells that overlaps itself when seen along oblique directions
+    let sheet = model(
+        Mesh::rectangle(12.0, 8.0, 24, 16, CellKind::Tri),
+        0.1,
+        0.3,
+        0.0,
+    );
+    let state = state_at(&sheet, |x| {
+        Vector3::new(
+            x.x + 0.6 * (0.9 * x.y).sin(),
+            x.y,
+            1.5 * (0.8 * x.x).sin() * (0.5 * x.y).cos(),
+        )
+    });
+    let (centroids, _) = cell_geometry(&sheet.mesh, &state.positions);
+    for l in [
+        Vector3::new(0.0, 0.0, -1.0),
+        Vector3::new(0.8, 0.1, -0.3),
+        Vector3::new(-0.5, 0.7, -0.2),
+        Vector3::new(1.0, 0.0, 0.05),
+    ] {
+        let l = l.normalize();
+        let grid = visible_cells(&sheet.mesh, &state.positions, &l);
+        let mut dark = 0;
+        for (c, x) in centroids.iter().enumerate() {
+            let blocked = sheet
+                .mesh
+                .triangles
+                .iter()
+                .zip(&sheet.mesh.triangle_cell)
+                .filter(|(_, owner)| **owner != c)
+                .any(|(t, _)| ray_meets(x, &l, t.map(|n| state.positions[n]), 1e-9 * 13.0));
+            assert_eq!(grid[c], !blocked, "light {l:?}, cell {c} at {x:?}");
+            dark += usize::from(blocked);
+        }
+        println!("light {l:?}: {dark} of {} cells shadowed", centroids.len());
+        // a graph over the plane casts no shadow on itself from straight above
+        assert_eq!(dark > 0, l.z > -1.0, "{l:?}");
+    }
+}
+
+#[test]
+fn a_step_lights_the_cells_as_they_were_at_its_start() {
+    // a clamped strip bending under light from above: the light of each step's end is the
+    // directional light at t_{n+1} on the configuration at t_n
+    // 4 × 1 × 0.2, E = 10⁴, ρ = 1: first bending period about 5; the light ramps up over 5
+    let mesh = Mesh::rectangle(4.0, 1.0, 8, 1, CellKind::Tri);
+    let clamp = lce_fem::model::Support {
+        nodes: mesh.node_sets["x_min"].clone(),
+        kind: lce_fem::model::SupportKind::Clamped,
+    };
+    let strip = ShellModel::new(
+        mesh,
+        0.2,
+        Material {
+            young: 1e4,
+            poisson: 0.3,
+        },
+        Actuation {
+            strain_parallel: -0.02,
+            strain_perpendicular: 0.0,
+            profile: PenetrationProfile::Exponential {
+                penetration_depth: 0.05,
+            },
+        },
+        0.0,
+        &[clamp],
+        &[],
+    )
+    .unwrap();
+    let direction = Vector3::new(0.3, 0.0, -1.0);
+    let intensity = |t: f64| (t / 5.0).min(1.0);
+    let probe = DirectionalLight::new(direction, Box::new(intensity)).unwrap();
+    let light = DirectionalLight::new(direction, Box::new(intensity)).unwrap();
+    let mut settings = DynamicsSettings::new(1.0, 0.1);
+    settings.steps = StepControl::fixed(0.1);
+    settings.damping.mass = 0.5;
+    let mut d = Dynamics::with_light(
+        &strip,
+        Box::new(light),
+        0.0,
+        Box::new(|_: f64| 0.0),
+        settings,
+        None,
+    )
+    .unwrap();
+    let mut tilted = false;
+    for _ in 0..60 {
+        let before = d.motion().state.clone();
+        d.step(0.1).unwrap().expect("converged step");
+        let m = d.motion();
+        assert_eq!(m.light, levels(&probe, m.time, &strip, &before));
+        assert_eq!(m.levels, m.light);
+        let now = levels(&probe, m.time, &strip, &m.state);
+        tilted |= now != m.light;
+    }
+    // the strip bent, so the light on its end configuration differs from the one it had
+    let tip = d.motion().state.positions[strip
+        .mesh
+        .nearest_node([4.0, 0.0, 0.0], None)
+        .unwrap()
+        .node];
+    println!("tip at {tip:?}");
+    assert!(tilted && tip.z > 0.1, "{tip:?}");
+}
