@@ -524,11 +524,8 @@ fn a_step_lights_the_cells_as_they_were_at_its_start() {
         tilted |= now != m.light;
     }
     // the strip bent, so the light on its end configuration differs from the one it had
-    let tip = d.motion().state.positions[strip
-        .mesh
-        .nearest_node([4.0, 0.0, 0.0], None)
-        .unwrap()
-        .node];
+    let tip =
+        d.motion().state.positions[strip.mesh.nearest_node([4.0, 0.0, 0.0], None).unwrap().node];
     println!("tip at {tip:?}");
     assert!(tilted && tip.z > 0.1, "{tip:?}");
 }

@@ -5,6 +5,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use super::obstacle::SurfaceFrame;
 use super::ContactError;
 
 /// A rigid plane through `point` with unit outward normal `normal`: the half-space
@@ -161,18 +162,99 @@ impl NodeLaw {
             return Multipliers::default();
         }
         let trial = m.tangential - self.tangential_penalty * (plane.projector() * (x - start));
+        self.cone(normal, trial, &m.tangential, m)
+    }
+
+    /// The force on a node at `x` (from `start`) against a curved surface whose frame there is
+    /// `frame` (g, n, ∂n/∂x = N), under the multipliers and status of `m`: with
+    /// v = λ_T − ε_T (x − x_n), open f = 0; in contact t_N = λ_N − ε_N g, sticking t_T = P v,
+    /// slipping t_T = μ t_N P ê (the held traction and direction carried into the current
+    /// tangent plane); f = t_N n + t_T, and its consistent tangent
+    ///
+    ///   stick: −ε_N n nᵀ + t_N N − ε_T P − (n·v) N − n (N v)ᵀ,
+    ///   slip:  −ε_N (n + μ P ê) nᵀ + t_N N − μ t_N ((n·ê) N + n (N ê)ᵀ)
+    ///
+    /// (docs/theory.md §15, "Curved obstacles"; for a plane N = 0 and it is `respond`).
+    pub fn respond_curved(
+        &self,
+        frame: &SurfaceFrame,
+        x: &Vector3<f64>,
+        start: &Vector3<f64>,
+        m: &Multipliers,
+    ) -> NodeResponse {
+        let (n, curvature) = (frame.normal, frame.curvature);
+        let projector = frame.projector();
+        let step = x - start;
+        let slip = projector * step;
+        let normal = m.normal - self.normal_penalty * frame.gap;
+        let normal_part = -self.normal_penalty * n * n.transpose() + normal * curvature;
+        // ∂(P w)/∂x for a fixed w: −(n·w) N − n (N w)ᵀ
+        let turned = |w: &Vector3<f64>| -(n.dot(w)) * curvature - n * (curvature * w).transpose();
+        let (normal, tangential, stiffness) = match m.status {
+            ContactStatus::Open => (0.0, Vector3::zeros(), Matrix3::zeros()),
+            ContactStatus::Stick => {
+                let v = m.tangential - self.tangential_penalty * step;
+                (
+                    normal,
+                    projector * v,
+                    normal_part - self.tangential_penalty * projector + turned(&v),
+                )
+            }
+            ContactStatus::Slip => {
+                let e = projector * m.direction;
+                (
+                    normal,
+                    self.friction * normal * e,
+                    normal_part - self.friction * self.normal_penalty * e * n.transpose()
+                        + self.friction * normal * turned(&m.direction),
+                )
+            }
+        };
+        NodeResponse {
+            status: m.status,
+            gap: frame.gap,
+            slip,
+            normal,
+            tangential,
+            force: normal * n + tangential,
+            stiffness,
+        }
+    }
+
+    /// The return map against a curved surface (`return_map` with the trial
+    /// τ = P(λ_T − ε_T (x − x_n)) in the tangent plane at x).
+    pub fn return_map_curved(
+        &self,
+        frame: &SurfaceFrame,
+        x: &Vector3<f64>,
+        start: &Vector3<f64>,
+        m: &Multipliers,
+    ) -> Multipliers {
+        let normal = m.normal - self.normal_penalty * frame.gap;
+        if normal <= 0.0 {
+            return Multipliers::default();
+        }
+        let projector = frame.projector();
+        let trial = projector * (m.tangential - self.tangential_penalty * (x - start));
+        self.cone(normal, trial, &(projector * m.tangential), m)
+    }
+
+    /// Coulomb's cone for the normal traction `normal` and the trial `trial`: stick inside,
+    /// slip on it, and a reversed slip of `m` through stick from `held` (its traction) scaled
+    /// into the cone.
+    fn cone(
+        &self,
+        normal: f64,
+        trial: Vector3<f64>,
+        held: &Vector3<f64>,
+        m: &Multipliers,
+    ) -> Multipliers {
         let limit = self.friction * normal;
         let size = trial.norm();
         let (status, tangential, direction) =
             if m.status == ContactStatus::Slip && limit > 0.0 && trial.dot(&m.direction) < 0.0 {
-                // the slip reversed under the held direction: the node goes through stick, from
-                // its last traction within the cone
-                let held = m.tangential.norm();
-                let tangential = if held > limit {
-                    m.tangential * (limit / held)
-                } else {
-                    m.tangential
-                };
+                let h = held.norm();
+                let tangential = if h > limit { held * (limit / h) } else { *held };
                 (ContactStatus::Stick, tangential, Vector3::zeros())
             } else if limit > 0.0 && size <= limit {
                 (ContactStatus::Stick, trial, Vector3::zeros())

@@ -1,18 +1,22 @@
-//! Frictional contact of the shell's nodes with a rigid plane (docs/theory.md §15): the
+//! Frictional contact of the shell's nodes with a rigid plane, sphere or cylinder
+//! (docs/theory.md §15): the
 //! node-to-surface gap, an augmented Lagrangian with a penalty whose normal and tangential
 //! multipliers, and the nodes' status (open, stick, slip), are updated by Uzawa iterations
 //! with Coulomb's stick/slip return map between Newton solves, the consistent tangent of the
 //! law under the status a solve holds, a friction coefficient per named node set, and the
 //! contact forces, slip and frictional work of a step. The law of one node is in
-//! `law`; the contact of a whole mesh (the laws, the multipliers and the outputs) in `state`.
+//! `law`; the curved obstacles in `obstacle`; the contact of a whole mesh (the laws, the
+//! multipliers and the outputs) in `state`.
 //! The time integrator couples it (`dynamics::Dynamics::with_contact`).
 
 mod law;
+mod obstacle;
 mod state;
 
 use thiserror::Error;
 
 pub use law::{ContactStatus, Multipliers, NodeLaw, NodeResponse, RigidPlane};
+pub use obstacle::{Obstacle, RigidCylinder, RigidSphere, SurfaceFrame};
 pub use state::{Contact, ContactOutput, UzawaStep};
 
 use crate::mesh::Mesh;
@@ -136,6 +140,15 @@ impl ContactSettings {
 #[derive(Debug, Clone, PartialEq)]
 pub struct RigidContact {
     pub plane: RigidPlane,
+    pub friction: Friction,
+    pub settings: ContactSettings,
+}
+
+/// Contact with any rigid obstacle (a plane, a sphere or a cylinder): the obstacle, the
+/// friction of the nodes and the settings (the offset moves the obstacle's surface outward).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObstacleContact {
+    pub obstacle: Obstacle,
     pub friction: Friction,
     pub settings: ContactSettings,
 }

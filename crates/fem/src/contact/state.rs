@@ -5,8 +5,9 @@
 
 use nalgebra::Vector3;
 
-use super::law::{ContactStatus, Multipliers, NodeLaw, NodeResponse, RigidPlane};
-use super::{ContactError, RigidContact};
+use super::law::{ContactStatus, Multipliers, NodeLaw, NodeResponse};
+use super::obstacle::Obstacle;
+use super::{ContactError, ContactSettings, Friction, ObstacleContact, RigidContact};
 use crate::mesh::Mesh;
 
 /// What the contact did at the last accepted state: per node the status, the gap, the normal
@@ -56,13 +57,13 @@ pub struct UzawaStep {
     pub violation: f64,
 }
 
-/// The contact of the nodes of a mesh with a rigid plane: the law of each node, the
+/// The contact of the nodes of a mesh with a rigid obstacle: the law of each node, the
 /// multipliers of the last accepted state and of the current Uzawa iteration, and the output
 /// of the last accepted state.
 #[derive(Debug, Clone)]
 pub struct Contact {
-    /// The plane moved by the offset: the gap is measured from the mid-surface nodes.
-    plane: RigidPlane,
+    /// The obstacle moved by the offset: the gap is measured from the mid-surface nodes.
+    obstacle: Obstacle,
     gap_tolerance: f64,
     slip_tolerance: f64,
     max_updates: usize,
@@ -76,7 +77,26 @@ impl Contact {
     /// The contact `spec` of the nodes of `mesh`, whose lumped areas A_a are `areas`
     /// (ε_a = penalty A_a), open and without multipliers.
     pub fn new(mesh: &Mesh, spec: &RigidContact, areas: &[f64]) -> Result<Self, ContactError> {
-        let s = spec.settings;
+        let obstacle = Obstacle::Plane(spec.plane);
+        Self::build(mesh, obstacle, &spec.friction, spec.settings, areas)
+    }
+
+    /// The same with any obstacle (docs/theory.md §15, "Curved obstacles").
+    pub fn with_obstacle(
+        mesh: &Mesh,
+        spec: &ObstacleContact,
+        areas: &[f64],
+    ) -> Result<Self, ContactError> {
+        Self::build(mesh, spec.obstacle, &spec.friction, spec.settings, areas)
+    }
+
+    fn build(
+        mesh: &Mesh,
+        obstacle: Obstacle,
+        friction: &Friction,
+        s: ContactSettings,
+        areas: &[f64],
+    ) -> Result<Self, ContactError> {
         s.validate()?;
         if areas.len() != mesh.n_nodes() {
             return Err(ContactError::InvalidSettings(format!(
@@ -85,7 +105,7 @@ impl Contact {
                 mesh.n_nodes()
             )));
         }
-        let friction = spec.friction.per_node(mesh)?;
+        let friction = friction.per_node(mesh)?;
         let laws = areas
             .iter()
             .zip(friction)
@@ -97,7 +117,7 @@ impl Contact {
             .collect();
         let n = mesh.n_nodes();
         Ok(Contact {
-            plane: spec.plane.shifted(s.offset),
+            obstacle: obstacle.shifted(s.offset),
             gap_tolerance: s.gap_tolerance,
             slip_tolerance: s.slip_tolerance,
             max_updates: s.max_updates,
@@ -116,9 +136,43 @@ impl Contact {
         })
     }
 
-    /// The plane the mid-surface nodes meet (the given one moved by the offset).
-    pub fn plane(&self) -> &RigidPlane {
-        &self.plane
+    /// The obstacle the mid-surface nodes meet (the given one moved by the offset).
+    pub fn obstacle(&self) -> &Obstacle {
+        &self.obstacle
+    }
+
+    /// The force of the obstacle on a node of law `law` at `x` (from `start`) under `m`.
+    fn respond_with(
+        &self,
+        law: &NodeLaw,
+        x: &Vector3<f64>,
+        start: &Vector3<f64>,
+        m: &Multipliers,
+    ) -> NodeResponse {
+        match &self.obstacle {
+            Obstacle::Plane(plane) => law.respond(plane, x, start, m),
+            curved => {
+                let frame = curved.curved_frame(x).expect("a curved obstacle");
+                law.respond_curved(&frame, x, start, m)
+            }
+        }
+    }
+
+    /// The return map of a node of law `law` at `x` (from `start`) under `m`.
+    fn return_map_with(
+        &self,
+        law: &NodeLaw,
+        x: &Vector3<f64>,
+        start: &Vector3<f64>,
+        m: &Multipliers,
+    ) -> Multipliers {
+        match &self.obstacle {
+            Obstacle::Plane(plane) => law.return_map(plane, x, start, m),
+            curved => {
+                let frame = curved.curved_frame(x).expect("a curved obstacle");
+                law.return_map_curved(&frame, x, start, m)
+            }
+        }
     }
 
     /// The law of each node.
@@ -144,7 +198,7 @@ impl Contact {
     /// The force on node `node` at `x` (at `start` when the step began) under the current
     /// multipliers and status.
     pub fn respond(&self, node: usize, x: &Vector3<f64>, start: &Vector3<f64>) -> NodeResponse {
-        self.laws[node].respond(&self.plane, x, start, &self.iterate[node])
+        self.respond_with(&self.laws[node], x, start, &self.iterate[node])
     }
 
     /// A new step starts from the multipliers and statuses of the last accepted state.
@@ -167,8 +221,8 @@ impl Contact {
         };
         for (a, (law, m)) in self.laws.iter().zip(&self.iterate).enumerate() {
             let (x, x0) = (&positions[a], &starts[a]);
-            let r = law.respond(&self.plane, x, x0, m);
-            let next = law.return_map(&self.plane, x, x0, m);
+            let r = self.respond_with(law, x, x0, m);
+            let next = self.return_map_with(law, x, x0, m);
             if law.normal_penalty > 0.0 {
                 let normal = (r.normal - m.normal)
                     .abs()
@@ -249,12 +303,20 @@ impl Contact {
         velocity: &[Vector3<f64>],
         force: &[Vector3<f64>],
     ) -> Vec<Vector3<f64>> {
-        let n = self.plane.normal;
-        let projector = self.plane.projector();
         let mut forces = vec![Vector3::zeros(); self.laws.len()];
         let o = &mut self.output;
         for (a, law) in self.laws.iter().enumerate() {
-            let gap = self.plane.gap(&positions[a]);
+            let (gap, n, projector) = match &self.obstacle {
+                Obstacle::Plane(plane) => {
+                    (plane.gap(&positions[a]), plane.normal, plane.projector())
+                }
+                curved => {
+                    let f = curved
+                        .curved_frame(&positions[a])
+                        .expect("a curved obstacle");
+                    (f.gap, f.normal, f.projector())
+                }
+            };
             let pushed = -n.dot(&force[a]);
             let touching = law.normal_penalty > 0.0
                 && gap <= self.gap_tolerance

@@ -14,7 +14,7 @@ use super::setup::Setup;
 use super::step::{DynamicStep, EffectiveMatrix};
 use super::{DynamicsError, DynamicsSettings, Energies, StepControl};
 use crate::assembly::{Assembler, TangentForm};
-use crate::contact::{Contact, ContactOutput, RigidContact};
+use crate::contact::{Contact, ContactOutput, ObstacleContact, RigidContact};
 use crate::error::FemError;
 use crate::linear::LinearSolver;
 use crate::model::{ShellModel, ShellState, NODE_DOFS};
@@ -114,7 +114,12 @@ impl<'m> Dynamics<'m> {
         contact: &RigidContact,
     ) -> Result<Self, DynamicsError> {
         let (light, schedule) = fixed_light(illumination, schedule);
-        Self::build(model, light, 0.0, schedule, settings, Some(contact))
+        let contact = ObstacleContact {
+            obstacle: crate::contact::Obstacle::Plane(contact.plane),
+            friction: contact.friction.clone(),
+            settings: contact.settings,
+        };
+        Self::build(model, light, 0.0, schedule, settings, Some(&contact))
     }
 
     /// The dynamics of `model` under the light field `light` (docs/theory.md §14, "Light from a
@@ -132,7 +137,32 @@ impl<'m> Dynamics<'m> {
         settings: DynamicsSettings,
         contact: Option<&RigidContact>,
     ) -> Result<Self, DynamicsError> {
-        Self::build(model, light, response_time, loads, settings, contact)
+        let contact = contact.map(|c| ObstacleContact {
+            obstacle: crate::contact::Obstacle::Plane(c.plane),
+            friction: c.friction.clone(),
+            settings: c.settings,
+        });
+        Self::build(
+            model,
+            light,
+            response_time,
+            loads,
+            settings,
+            contact.as_ref(),
+        )
+    }
+
+    /// `with_light` with the nodes in frictional contact with a rigid obstacle: a plane, a
+    /// sphere or a cylinder (docs/theory.md §15, "Curved obstacles").
+    pub fn with_obstacle(
+        model: &'m ShellModel,
+        light: Box<dyn LightField>,
+        response_time: f64,
+        loads: Box<dyn LoadSchedule>,
+        settings: DynamicsSettings,
+        contact: &ObstacleContact,
+    ) -> Result<Self, DynamicsError> {
+        Self::build(model, light, response_time, loads, settings, Some(contact))
     }
 
     fn build(
@@ -141,7 +171,7 @@ impl<'m> Dynamics<'m> {
         response_time: f64,
         schedule: Box<dyn LoadSchedule>,
         settings: DynamicsSettings,
-        contact: Option<&RigidContact>,
+        contact: Option<&ObstacleContact>,
     ) -> Result<Self, DynamicsError> {
         light.check(model)?;
         if !(response_time >= 0.0 && response_time.is_finite()) {
@@ -166,7 +196,7 @@ impl<'m> Dynamics<'m> {
         let scheme = GeneralisedAlpha::new(settings.spectral_radius)?;
         let inertia = Inertia::lumped(model, settings.density, settings.gravity)?;
         let mut contact = contact
-            .map(|c| Contact::new(&model.mesh, c, &Inertia::nodal_areas(&model.mesh)))
+            .map(|c| Contact::with_obstacle(&model.mesh, c, &Inertia::nodal_areas(&model.mesh)))
             .transpose()?;
         let frictional = contact
             .as_ref()
