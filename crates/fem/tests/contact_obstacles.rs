@@ -1,6 +1,8 @@
 //! Contact with curved rigid obstacles (docs/theory.md §15, "Curved obstacles"): the law's
-//! consistent tangent against a sphere and a cylinder by central differences, and a plate
-//! pressed onto a cylinder and onto a sphere that carries its load, the gap never below −tol.
+//! consistent tangent against a sphere and a cylinder by central differences, a plate pressed
+//! onto a cylinder and onto a sphere that carries its load, the gap never below −tol, and a
+//! small plate sliding on a frictionless sphere that stays on it and leaves it about where a
+//! particle does.
 //!
 //! Plate 10 × 10 × 0.5 mm of 4 × 4 cells (25 nodes), E = 1 MPa, ρ = 1000 kg/m³,
 //! g = 9.81 m/s², μ = 0.3; both penalties 10¹⁰ N/m³, tol = 10⁻¹⁰ m (gap and slip).
@@ -13,8 +15,10 @@ use lce_fem::contact::{
     RigidCylinder, RigidSphere, SurfaceFrame,
 };
 use lce_fem::dynamics::{Dynamics, DynamicsSettings, FixedLight, Inertia, Rayleigh, StepControl};
-use lce_fem::model::NodalLoad;
-use nalgebra::{Matrix3, Vector3};
+use lce_fem::mesh::{CellKind, Mesh};
+use lce_fem::model::{NodalLoad, ShellModel};
+use lce_fem::section::{Actuation, Material, PenetrationProfile};
+use nalgebra::{Matrix3, Rotation3, Vector3};
 
 /// The largest difference between the law's tangent at `x` and central differences of its
 /// force, relative to the tangent's largest entry.
@@ -56,11 +60,12 @@ fn the_curved_law_has_its_consistent_tangent() {
         0.8,
     )
     .unwrap();
-    let frames: [(&str, Box<dyn Fn(&Vector3<f64>) -> SurfaceFrame>); 2] = [
-        ("sphere", Box::new(move |x| sphere.frame(x))),
-        ("cylinder", Box::new(move |x| cylinder.frame(x))),
+    let obstacles = [
+        ("sphere", Obstacle::Sphere(sphere)),
+        ("cylinder", Obstacle::Cylinder(cylinder)),
     ];
-    for (name, frame) in &frames {
+    for (name, obstacle) in &obstacles {
+        let frame = |x: &Vector3<f64>| obstacle.curved_frame(x).expect("a curved obstacle");
         // a node slightly inside, moved over the step, with a traction in the plane of the
         // start and a slip direction there
         let probe = Vector3::new(0.9, 0.4, 1.3);
@@ -175,4 +180,110 @@ fn a_plate_pressed_onto_a_sphere_carries_the_load() {
     assert!(error < 1e-8, "{error}");
     assert!(min_gap >= -TOLERANCE, "{min_gap}");
     assert!(touching >= 1);
+}
+
+#[test]
+fn a_small_plate_slides_on_a_sphere_and_leaves_it_where_a_particle_does() {
+    // a square plate ℓ × ℓ × 0.1 mm (ℓ = 2 mm) whose four corners lie on a frictionless
+    // sphere of radius R = 40 mm, at the angle θ0 = 0.2 rad from the top, released from rest:
+    // its nodes stay on the sphere (|g| ≤ tol = 10⁻¹² m) while it slides, and it leaves
+    // about where a particle does, cos θ = (2/3) cos θ0 (its rotary inertia shifts that by
+    // (ℓ/R)²/12 in the energy)
+    let (side, radius, theta0) = (2e-3, 0.04, 0.2_f64);
+    let centre = Vector3::zeros();
+    let sphere = RigidSphere::new(centre, radius).unwrap();
+    let turn = Rotation3::from_axis_angle(&Vector3::y_axis(), theta0);
+    let normal = turn * Vector3::z();
+    // the reference configuration is the plate in place, its corners (at ℓ/√2 from its
+    // centre) on the sphere
+    let depth = (radius * radius - 0.5 * side * side).sqrt();
+    let mut mesh = Mesh::rectangle(side, side, 1, 1, CellKind::Tri);
+    for x in &mut mesh.nodes {
+        let local = Vector3::new(x[0] - 0.5 * side, x[1] - 0.5 * side, 0.0);
+        *x = (centre + depth * normal + turn * local).into();
+    }
+    let model = ShellModel::new(
+        mesh,
+        1e-4,
+        Material {
+            young: 1e6,
+            poisson: 0.3,
+        },
+        Actuation {
+            strain_parallel: 0.0,
+            strain_perpendicular: 0.0,
+            profile: PenetrationProfile::Uniform,
+        },
+        0.0,
+        &[],
+        &[],
+    )
+    .unwrap();
+    for x in &model.mesh.nodes {
+        assert!(sphere.frame(&Vector3::from(*x)).gap.abs() < 1e-15);
+    }
+    let h = 2e-4;
+    let mut settings = DynamicsSettings::new(DENSITY, h);
+    settings.gravity = Vector3::new(0.0, 0.0, -G);
+    settings.steps = StepControl::new(h);
+    let contact = ObstacleContact {
+        obstacle: Obstacle::Sphere(sphere),
+        friction: Friction::uniform(0.0),
+        settings: ContactSettings::new(PENALTY, 1e-12),
+    };
+    let dark = FixedLight {
+        illumination: vec![0.0; model.n_cells()],
+        schedule: std::sync::Arc::new(|_: f64| 0.0),
+    };
+    let mut d = Dynamics::with_obstacle(
+        &model,
+        Box::new(dark),
+        0.0,
+        Box::new(|_: f64| 1.0),
+        settings,
+        &contact,
+    )
+    .unwrap();
+    let angle = |d: &Dynamics| {
+        let c: Vector3<f64> =
+            d.motion().state.positions.iter().sum::<Vector3<f64>>() / 4.0 - centre;
+        c.x.atan2(c.z)
+    };
+    let mut worst_gap: f64 = 0.0;
+    let mut left = None;
+    let mut first_open = None;
+    let mut steps = 0;
+    while left.is_none() && d.motion().time < 0.5 {
+        let before = angle(&d);
+        d.advance_to(d.motion().time + h, &mut |_| steps += 1)
+            .unwrap();
+        let c = d.motion().contact.as_ref().unwrap();
+        if first_open.is_none() && c.count(ContactStatus::Open) > 0 {
+            first_open = Some(before);
+        }
+        if c.count(ContactStatus::Open) == 4 {
+            left = Some((before, angle(&d)));
+        } else {
+            for (g, s) in c.gap.iter().zip(&c.status) {
+                if *s != ContactStatus::Open {
+                    worst_gap = worst_gap.max(g.abs());
+                }
+            }
+        }
+    }
+    let (before, after) = left.expect("the plate left the sphere");
+    let expected = (2.0 / 3.0 * theta0.cos()).acos();
+    println!(
+        "a first corner left the sphere at θ = {:.5}, the last between θ = {before:.5} and {after:.5} rad (particle: {expected:.5}) after {steps} steps, t = {:.4} s; |gap| ≤ {worst_gap:.1e} m while in contact",
+        first_open.unwrap(),
+        d.motion().time
+    );
+    assert!(worst_gap <= 1e-12, "{worst_gap}");
+    // the corners span ±ℓ/(2R) in angle about the plate's centre: the first leaves before
+    // the particle's angle, the last after it, within ℓ/R of each other
+    let first = first_open.unwrap();
+    assert!(
+        first <= expected && expected <= after && after - first <= side / radius,
+        "{first} {before} {after} {expected}"
+    );
 }
