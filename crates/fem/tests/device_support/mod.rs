@@ -15,10 +15,11 @@
 
 use lce_fem::contact::{ContactSettings, Friction, RigidContact, RigidPlane};
 use lce_fem::dynamics::{
-    Dynamics, DynamicsSettings, LoadSchedule, RampHoldRamp, Rayleigh, StepControl,
+    DirectionalLight, Dynamics, DynamicsError, DynamicsSettings, LightField, LoadSchedule,
+    RampHoldRamp, Rayleigh, StepControl,
 };
 use lce_fem::mesh::{CellKind, Mesh};
-use lce_fem::model::ShellModel;
+use lce_fem::model::{ShellModel, ShellState};
 use lce_fem::section::{Actuation, Material, PenetrationProfile};
 use nalgebra::Vector3;
 
@@ -330,4 +331,235 @@ pub fn jump(length: f64, cells: (usize, usize), loading: f64, after: f64) -> Jum
     }
     j.end = dynamics.motion().time;
     j
+}
+
+/// The rolling band: a closed band of radius `radius` (mm, mid-surface) and width `width`
+/// (mm) on `cells` = (around, across) quad cells, its axis along y, resting on the floor with
+/// friction `friction`, its director circumferential (the lit outer face contracts around the
+/// band, so the lit sector flattens). Light travels along `direction` (in the x–z plane; from
+/// the upper left, it travels toward +x and down) and lights the cells of the sector
+/// `sector_deg` θ about it: those whose current outer normal n is within θ/2 of −l, at the
+/// level −n·l × `intensity` (`SectorLight`), ramped up over `loading` (s) and then held; the
+/// strain follows the light with the response time `response_time` τ (s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RollBand {
+    pub radius: f64,
+    pub width: f64,
+    pub cells: (usize, usize),
+    pub friction: f64,
+    /// The angle of the light's direction below the horizontal (degrees).
+    pub elevation_deg: f64,
+    pub sector_deg: f64,
+    pub intensity: f64,
+    pub loading: f64,
+    pub response_time: f64,
+    /// β_R (s) of stiffness-proportional Rayleigh damping.
+    pub damping: f64,
+    /// The step (s).
+    pub step: f64,
+}
+
+/// The first inextensional mode of a free ring (n = 2), ω₂ = (6/√5) √(E h²/(12ρ))/R²
+/// (Soedel, Vibrations of Shells and Plates, ring modes n(n²−1)/√(n²+1)): 490 rad/s for
+/// R = 5 mm, h = 0.5 mm.
+pub fn ring_frequency(radius: f64) -> f64 {
+    6.0 / 5f64.sqrt() * (YOUNG * THICKNESS * THICKNESS / (12.0 * DENSITY)).sqrt()
+        / (radius * radius)
+}
+
+impl Default for RollBand {
+    /// A band R = 5 mm, 2 mm wide, on 36 × 1 cells, μ = 0.5, lit from 45° above the
+    /// horizontal on the sector θ = 120° at full intensity, ramped up over 20 ms, τ = 10 ms;
+    /// β_R for 5 % of critical damping of its n = 2 ring mode (ζ = β_R ω₂/2); steps of 1 ms,
+    /// a 13th of that mode's period.
+    fn default() -> Self {
+        RollBand {
+            radius: 5.0,
+            width: 2.0,
+            cells: (36, 1),
+            friction: 0.5,
+            elevation_deg: 45.0,
+            sector_deg: 120.0,
+            intensity: 1.0,
+            loading: 0.02,
+            response_time: 0.01,
+            damping: 0.1 / ring_frequency(5.0),
+            step: 1e-3,
+        }
+    }
+}
+
+/// A directional light onto the sector of half-angle θ/2 about its direction: a cell is at
+/// the level of `DirectionalLight` (max(0, −n·l) v_c i(t), self-shadowing included) when
+/// −n·l ≥ cos(θ/2), and dark otherwise; θ = 180° is the directional light itself.
+pub struct SectorLight {
+    pub light: DirectionalLight,
+    pub cos_half: f64,
+    pub intensity: f64,
+    pub schedule: RampHoldRamp,
+}
+
+impl LightField for SectorLight {
+    fn levels(&self, time: f64, model: &ShellModel, state: &ShellState, levels: &mut [f64]) {
+        let i = self.intensity * self.schedule.factor(time);
+        for (l, e) in levels
+            .iter_mut()
+            .zip(self.light.exposure(model, &state.positions))
+        {
+            *l = if e >= self.cos_half { i * e } else { 0.0 };
+        }
+    }
+
+    fn check(&self, model: &ShellModel) -> Result<(), DynamicsError> {
+        self.light.check(model)
+    }
+}
+
+/// The band's model: `Mesh::cylinder` about z turned by +90° about x, (x, y, z) →
+/// (x, −z, y + R), so that its axis is along −y through (0, ·, R) and its lowest node line
+/// (θ = 270°) lies at z = 0 on the floor; the outer normals stay outward. The director of
+/// each cell is the tangent of the circle at its centroid, y × (c − centre).
+pub fn band_model(band: &RollBand) -> ShellModel {
+    let (around, across) = band.cells;
+    let mut mesh = Mesh::cylinder(
+        band.radius,
+        band.width,
+        360.0,
+        across,
+        around,
+        CellKind::Quad,
+    )
+    .expect("a valid band");
+    for p in &mut mesh.nodes {
+        *p = [p[0], -p[2], p[1] + band.radius];
+    }
+    let directors: Vec<Vector3<f64>> = mesh
+        .cells
+        .iter()
+        .map(|cell| {
+            let c = cell
+                .iter()
+                .map(|&a| Vector3::from(mesh.nodes[a]))
+                .sum::<Vector3<f64>>()
+                / cell.len() as f64;
+            let r = Vector3::new(c.x, 0.0, c.z - band.radius);
+            Vector3::y().cross(&r).normalize()
+        })
+        .collect();
+    ShellModel::with_cell_directors(
+        mesh,
+        THICKNESS,
+        Material {
+            young: YOUNG,
+            poisson: POISSON,
+        },
+        Actuation {
+            strain_parallel: STRAIN,
+            strain_perpendicular: 0.0,
+            profile: PenetrationProfile::Exponential {
+                penetration_depth: DEPTH * THICKNESS,
+            },
+        },
+        &directors,
+        &[],
+        &[],
+    )
+    .expect("a valid band model")
+}
+
+/// What the rolling band did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Roll {
+    /// x of the centre of mass at the end of each `sample` (s), from t = 0.
+    pub positions: Vec<f64>,
+    /// The rotation of the band about +y (rad, positive: rolling toward +x), from the mean
+    /// angle turned by its nodes about the centre of mass.
+    pub rotation: f64,
+    /// The most cells lit at once.
+    pub lit_cells: usize,
+    pub min_gap: f64,
+    pub steps: usize,
+    pub iterations: usize,
+}
+
+/// The angle of the node `p` about the centre `c` in the x–z plane, from +z toward +x: a
+/// rotation about +y, which takes +z toward +x, increases it, as rolling toward +x does.
+fn roll_angle(p: &Vector3<f64>, c: &Vector3<f64>) -> f64 {
+    (p.x - c.x).atan2(p.z - c.z)
+}
+
+/// The rolling band `band` followed to `duration` (s), sampled every `sample` (s).
+pub fn roll(band: &RollBand, duration: f64, sample: f64) -> Roll {
+    let model = band_model(band);
+    let e = band.elevation_deg.to_radians();
+    let light = SectorLight {
+        light: DirectionalLight::new(Vector3::new(e.cos(), 0.0, -e.sin()), Box::new(|_: f64| 1.0))
+            .expect("a valid light"),
+        cos_half: (0.5 * band.sector_deg).to_radians().cos(),
+        intensity: band.intensity,
+        schedule: RampHoldRamp::new(band.loading, 1e9, 0.0, band.loading + 1e9)
+            .expect("a valid light schedule"),
+    };
+    let mut settings = DynamicsSettings::new(DENSITY, band.step);
+    settings.gravity = Vector3::new(0.0, 0.0, -G);
+    settings.damping = Rayleigh {
+        mass: 0.0,
+        stiffness: band.damping,
+    };
+    let contact = floor(Friction::uniform(band.friction));
+    let mut dynamics = Dynamics::with_light(
+        &model,
+        Box::new(light),
+        band.response_time,
+        Box::new(|_: f64| 0.0),
+        settings,
+        Some(&contact),
+    )
+    .expect("a valid rolling band");
+    let mut positions = vec![centre_of_mass(&dynamics).x];
+    let (mut steps, mut iterations, mut min_gap, mut lit_cells) = (0, 0, f64::INFINITY, 0);
+    // the rotation is accumulated sample by sample, each below a half turn
+    let mut rotation = 0.0;
+    let angles = |d: &Dynamics| -> Vec<f64> {
+        let c = centre_of_mass(d);
+        d.motion()
+            .state
+            .positions
+            .iter()
+            .map(|p| roll_angle(p, &c))
+            .collect()
+    };
+    let mut previous = angles(&dynamics);
+    let samples = (duration / sample).round() as usize;
+    for k in 1..=samples {
+        dynamics
+            .advance_to(k as f64 * sample, &mut |r| {
+                steps += 1;
+                iterations += r.iterations;
+                min_gap = min_gap.min(r.min_gap);
+            })
+            .expect("the rolling band's steps converge");
+        lit_cells = lit_cells.max(dynamics.motion().light.iter().filter(|l| **l > 0.0).count());
+        positions.push(centre_of_mass(&dynamics).x);
+        let now = angles(&dynamics);
+        let turn = now
+            .iter()
+            .zip(&previous)
+            .map(|(a, b)| {
+                let d = a - b;
+                d - (2.0 * std::f64::consts::PI) * (d / (2.0 * std::f64::consts::PI)).round()
+            })
+            .sum::<f64>()
+            / now.len() as f64;
+        rotation += turn;
+        previous = now;
+    }
+    Roll {
+        positions,
+        rotation,
+        lit_cells,
+        min_gap,
+        steps,
+        iterations,
+    }
 }
