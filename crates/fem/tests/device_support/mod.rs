@@ -9,6 +9,20 @@
 //! plane z = −h/2 that the lower face meets (offset h/2 from the mid-surface), with penalties
 //! 10 N/mm³ (1e10 N/m³) and gap and slip tolerances 1e-7 mm (1e-10 m), as in the contact
 //! tests, and at most MAX_UPDATES Newton solves a step; ρ∞ = 0.8.
+//!
+//! The devices' parameters, each a named constant or a field of a struct with its default:
+//! - all: YOUNG 1 MPa, POISSON 0.3, DENSITY 1e-9 t/mm³, G 9810 mm/s², THICKNESS 0.5 mm,
+//!   STRAIN −0.1, DEPTH 0.1 (of h), PENALTY 10 N/mm³, TOLERANCE 1e-7 mm, MAX_UPDATES 100.
+//! - jumping strip (`jump`): length (10 mm in the test; 5–20 mm in the study) × JUMP_WIDTH
+//!   2 mm on one cell per mm × 2, μ = JUMP_FRICTION 0.5, director along it, no ε⊥, no
+//!   damping, the light ramped up over the loading time (2–200 ms) and then held.
+//! - crawling film (`CrawlCycle::default()`, `crawl`): 20 × 2 mm on 20 × 2 cells, feet 1 mm,
+//!   director across it with ε⊥ = −½ε∥ along it, β_R = DAMPING, cycle loading 80 ms, hold
+//!   10 ms, unloading 10 ms, period 140 ms; μ of tip and tail per run.
+//! - rolling band (`RollBand::default()`, `roll`): R = 5 mm, 2 mm wide, 36 × 1 quad cells,
+//!   director circumferential, no ε⊥, μ = 0.5, light from 45° above the horizontal on the
+//!   sector θ = 120° at intensity 1, ramped up over 20 ms, τ = 10 ms, β_R = 0.1/ω₂, steps of
+//!   1 ms.
 
 // each test file is its own crate and uses a part of these
 #![allow(dead_code)]
@@ -269,14 +283,18 @@ pub struct Jump {
     pub iterations: usize,
 }
 
-/// The jumping strip: a strip `length` × 2 mm of `cells`, μ = 0.5, lit over its whole top face
-/// (ε∥ = STRAIN along it) with the light ramped up over `loading` (s) and then held, followed
-/// until `loading` + `after` (s) or until a node touches the floor again after a lift-off while
-/// the centre of mass falls (the landing). The steps start at a 40th of the loading time and
+/// The width (mm) and the friction coefficient of the jumping strip.
+pub const JUMP_WIDTH: f64 = 2.0;
+pub const JUMP_FRICTION: f64 = 0.5;
+
+/// The jumping strip: a strip `length` × JUMP_WIDTH of `cells`, μ = JUMP_FRICTION, lit over
+/// its whole top face (ε∥ = STRAIN along it) with the light ramped up over `loading` (s) and
+/// then held, followed until `loading` + `after` (s) or until a node touches the floor again
+/// after a lift-off while the centre of mass falls (the landing). The steps start at a 40th of the loading time and
 /// grow up to a 25th of the first free-free bending period of the strip as a beam,
 /// ω₁ = 4.730² √(E h²/(12ρ))/L².
 pub fn jump(length: f64, cells: (usize, usize), loading: f64, after: f64) -> Jump {
-    let model = film((length, 2.0), cells, 1.0, 0.0, false);
+    let model = film((length, JUMP_WIDTH), cells, 1.0, 0.0, false);
     let schedule =
         RampHoldRamp::new(loading, after, 0.0, loading + after).expect("a valid light schedule");
     let omega = 4.730f64.powi(2) * (YOUNG * THICKNESS * THICKNESS / (12.0 * DENSITY)).sqrt()
@@ -285,7 +303,7 @@ pub fn jump(length: f64, cells: (usize, usize), loading: f64, after: f64) -> Jum
     let step = (loading / 40.0).min(max_step);
     let mut dynamics = on_floor(
         &model,
-        &floor(Friction::uniform(0.5)),
+        &floor(Friction::uniform(JUMP_FRICTION)),
         Box::new(schedule),
         0.0,
         (step, max_step),
