@@ -4,8 +4,9 @@
 //! tolerance 1e-7 mm), with it ramped up over 5 ms every node leaves the floor and the lowest
 //! one rises more than 0.5 mm (the full model, 10 × 2 cells, 1.19 mm).
 //!
-//! Reduced model: 10 × 1 cells; the long run is followed to 10 ms after the ramp, the short
-//! one until it lands. Units: mm, N, MPa, s (`device_support`).
+//! The model is the study's (10 × 2 cells; the threshold of the study lies between 20 ms,
+//! which lifts by 4e-4 mm, and 30 ms, which does not); the long run is followed to 10 ms after
+//! the ramp, the short one until it lands. Units: mm, N, MPa, s (`device_support`).
 
 mod device_support;
 
