@@ -279,8 +279,10 @@ def arm_area(spec):
     return length * width - holes * 2 * s3 * a * a
 
 
-# bisections per thickness (a solve near the fold takes minutes on the shared machine)
-CAPACITY_BISECTIONS = {0.5: 3, 5.0: 1}
+# the starting bracket of tip force / self-weight and the bisections per thickness (a solve
+# near the fold takes minutes on the shared machine)
+CAPACITY_START = {0.5: (4.0, 4.6), 5.0: (3.7, 4.0)}
+CAPACITY_BISECTIONS = {0.5: 2, 5.0: 1}
 
 
 CAPACITY_THICKNESSES = [0.5, 5.0]
@@ -303,15 +305,15 @@ def capacity():
 def capacity_at(h):
     """At thickness h, the tip force (N) that brings the tip down to the clamp's level. The tip's
     vertical displacement falls by tens of millimetres over a few percent of force (the curled
-    arm folds over), so the force is bracketed and bisected on the sign of u_y, from 4.0 and
-    4.6 times the self-weight, the bracket moved by 0.3 until u_y changes sign. Stored as
+    arm folds over), so the force is bracketed and bisected on the sign of u_y, from the ratios to
+    the self-weight of CAPACITY_START, the bracket moved by 0.3 until u_y changes sign. Stored as
     out/honeycomb/capacity-<h>mm.json."""
     area = arm_area(load(DESIGNS / "capacity.json")["geometry"])
     weight = DENSITY * GRAVITY * h * area
     tried = []
 
     def tip_uy(ratio, n):
-        name = f"capacity-{h:g}mm-{n}"
+        name = f"capacity-{h:g}mm-{n}" if n == "unloaded" else f"capacity-{h:g}mm-{ratio:.4f}W"
         r = simulate(edited(DESIGNS / "capacity.json",
                             {"geometry.thickness": h,
                              "loads.1.force": [0.0, -ratio * weight, 0.0],
@@ -327,7 +329,7 @@ def capacity_at(h):
         return u
 
     free = tip_uy(0.0, "unloaded")
-    lo, hi = 4.0, 4.6
+    lo, hi = CAPACITY_START[h]
     u_lo, u_hi = tip_uy(lo, 0), tip_uy(hi, 1)
     n = 2
     while u_lo < 0.0 and n < 6:
@@ -427,7 +429,7 @@ def plots(s):
     ax[1].set(xlabel="incident power P (W)", ylabel="|u_tip| (mm)", title="tip displacement")
     for a in ax:
         a.grid(True)
-        a.legend(loc="upper left")
+        a.legend(loc="lower right")
     fig.tight_layout()
     fig.savefig(PICS / "power.png", dpi=110)
     plt.close(fig)
@@ -552,9 +554,13 @@ def write_doc(s):
     w("The studies of the honeycomb-arm report (Liu, Lin, Zou & Wang, *3D printed light-responsive")
     w("LCE based soft arm with honeycomb topology*, §3), run through the thermal route")
     w("(docs/theory.md §10-12) by `python3 scripts/honeycomb.py`, which writes this page and its")
-    w(f"plots in docs/results-honeycomb/ (this run: {s['seconds'] / 60:.1f} min on the shared 2-core")
-    w("machine; `--doc` rewrites the page from the stored numbers, `--reuse` reruns only the")
-    w("studies whose numbers are not stored in out/honeycomb/). Every number below is from that run.")
+    w("plots in docs/results-honeycomb/ (`--doc` rewrites the page from the stored numbers,")
+    w("`--reuse` reruns only the studies whose numbers are not stored in out/honeycomb/, and")
+    w("`--capacity H` runs the load capacity at one thickness, so that thicknesses can run side by")
+    w("side). On the shared 2-core machine under a load average of 12–17 the power sweep took")
+    w(f"{s['seconds_power']:.0f} s, the sensitivity runs {s['seconds_sensitivity'] / 60:.1f} min and")
+    w("each load-capacity solve near the fold several minutes. Every number below is from the")
+    w("binary of this commit.")
     w("")
     mesh = load(OUT / "arm-1W" / "result.json")["mesh"]
     w("The arm is `designs/honeycomb-arm.json`: 66 mm × 14 mm × 0.5 mm, 12 holes along and 3 rows")
@@ -648,15 +654,16 @@ def write_doc(s):
     w("same height\" of the report has a meaning), its top walls held at 370 K (`thermal.heat.fixed`")
     w("on the element set `walls_top`; the report's \"heated to 370 K on the higher side\"), the")
     w("clamp at ambient, its self-weight along −y (`loads` kind `gravity`, ρ = 851 kg/m³), and a tip")
-    w("force F along −y on its free end. F is found by secant steps on the tip's vertical")
-    w("displacement. That displacement does not pass zero smoothly: over a few percent of force")
-    w("the curled arm folds over and its tip drops by tens of millimetres past the clamp's level,")
-    w("so F is bracketed and bisected on the sign of u_y (the force at which the tip reaches the")
-    w(f"clamp's level; {', '.join(f'{n} bisections at {h:g} mm' for h, n in CAPACITY_BISECTIONS.items())};")
-    w("the table gives the final bracket and u_y at")
-    w("its ends). A solve that stops at a limit point before the full load (the increment cut below")
-    w("`min_step`, exit 1) counts as folded: under a rising load the arm would snap through there;")
-    w("the plot marks those with × at their last converged tip height. Self-weight W = ρ g h A")
+    w("force F along −y on its free end, heat, weight and F raised together by the load factor.")
+    w("The tip does not come down to the clamp's level smoothly: the heated arm curls up (tip")
+    w("u_y without F in the table), F lowers it gradually to about 18 mm above the clamp, and a")
+    w("little more force reaches a limit point past which only the folded-over shape, its tip")
+    w("tens of millimetres below the clamp, remains. The capacity is that fold force, bracketed and")
+    w("bisected on the sign of u_y, a solve that stops at a limit point before the full load (the")
+    w("increment cut below `min_step`, exit 1) counting as folded; "
+      f"{', '.join(f'{n} bisections at {h:g} mm' for h, n in CAPACITY_BISECTIONS.items())}. The")
+    w("plot marks the limit points with × at their last converged tip height. Self-weight")
+    w("W = ρ g h A")
     w(f"with the planform area A = {s['area']:.1f} mm².")
     w("")
     w("![load capacity against thickness](results-honeycomb/capacity.png)")
@@ -742,8 +749,8 @@ def write_doc(s):
       "density and the geometry, whose weight is ours (a 0.12 g arm would need about "
       f"{0.12 / mass * 100:.0f} % of our solid area) |")
     w(f"| load capacity / self-weight | about 4 | {f(min(cap_ratios), 2)} to {f(max(cap_ratios), 2)} "
-      "| close; ours is the force at which the heated, curled arm comes down to the clamp's "
-      "level (it folds over there), with \"heated to 370 K on the higher side\" read as the top "
+      "| close; ours is the force at which the heated, curled arm folds over past the clamp's "
+      "level, with \"heated to 370 K on the higher side\" read as the top "
       "walls held at 370 K, and another heated region or temperature would move it with the "
       "curl's thermal moment |")
     w(f"| load capacity against thickness | proportional | F / h = {f(min(per_h), 2)} to "
@@ -753,7 +760,7 @@ def write_doc(s):
     w("| shapes of the heating patterns | curved (a, c), S (b), wave (d), pictures only | "
       f"(a) turn {f(a_['turn_at'][0], 0)}°, {f(a_['turn_at'][1], 0)}°, {f(a_['turn_at'][2], 0)}°, "
       f"{f(a_['tip_angle_deg'], 0)}° at x = 16.5, 33, 49.5, 66 mm: one arc up; (b) "
-      f"{f(b_['turn_at'][1], 0)}° at 33 mm back to {f(b_['tip_angle_deg'], 0)}° at the tip: an S; "
+      f"{f(b_['turn_at'][1], 0)}° at 33 mm back to {f(b_['tip_angle_deg'], 1)}° at the tip: an S; "
       f"(c) {f(c_['turn_at'][0], 0)}° then down to {f(c_['tip_angle_deg'], 0)}°: mostly one arc down; "
       f"(d) {f(d_['turn_at'][0], 0)}° up, {f(d_['turn_at'][2], 0)}° at 49.5 mm, straight dark end | "
       "the same shapes, compared by eye (the report gives no numbers); each part of ours bends "
@@ -787,7 +794,7 @@ def write_doc(s):
     w("whether the top walls cross T_ni decides the angle; the wall width changes the lit area and")
     w(f"the in-plane stiffness together. At 2 W they give {f(min(a2), 0)}° to {f(max(a2), 0)}° and")
     w(f"{f(min(t2), 1)} to {f(max(t2), 1)} mm: once the lit walls are isotropic, the saturated shape")
-    w("depends little on the unknowns. Lighting only the free half bends only that half, so the")
+    w("depends much less on the unknowns. Lighting only the free half bends only that half, so the")
     w("spot's extent along the arm matters more than any of the three values.")
     w("")
     DOC.write_text("\n".join(lines))
