@@ -6,6 +6,7 @@ use std::path::Path;
 use anyhow::anyhow;
 use lce_designfile::problem::ProblemError;
 use lce_designfile::DesignError;
+use lce_fem::dynamics::DynamicsError;
 use lce_fem::FemError;
 use lce_opt::driver::DriverError;
 use lce_opt::gradcheck::GradcheckError;
@@ -107,6 +108,21 @@ impl From<FemError> for CommandError {
             CommandError::BadInput(e.into())
         } else {
             CommandError::Failed(e.into())
+        }
+    }
+}
+
+/// Dynamics settings or a snapshot that do not fit the model are bad input; a step that
+/// failed at the smallest step size is a failed computation; FEM and contact errors by
+/// their kind.
+impl From<DynamicsError> for CommandError {
+    fn from(e: DynamicsError) -> Self {
+        match e {
+            DynamicsError::InvalidSettings(_) | DynamicsError::Contact(_) => {
+                CommandError::BadInput(e.into())
+            }
+            DynamicsError::StepTooSmall { .. } => CommandError::Failed(e.into()),
+            DynamicsError::Fem(e) => e.into(),
         }
     }
 }

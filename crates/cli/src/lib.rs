@@ -4,6 +4,7 @@
 //! exit status.
 
 pub mod check;
+pub mod dynamics;
 pub mod error;
 pub mod gradcheck;
 pub mod inverse;

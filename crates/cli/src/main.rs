@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use lce_design::error::CommandError;
 use lce_design::material;
-use lce_design::{check, gradcheck, inverse, optimise, render, simulate, sweep};
+use lce_design::{check, dynamics, gradcheck, inverse, optimise, render, simulate, sweep};
 
 #[derive(Parser)]
 #[command(
@@ -31,6 +31,10 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// The motion in time of a design with a `dynamics` section (inertia, gravity, the
+    /// light's schedule, a floor with friction); writes history.csv and .png, a VTU series
+    /// with motion.pvd, motion.gif and result.json.
+    Dynamics(dynamics::DynamicsArgs),
     /// Optimise the illumination pattern of a design (`optimize` is accepted too).
     #[command(alias = "optimize")]
     Optimise {
@@ -157,6 +161,7 @@ fn main() -> ExitCode {
             out,
         } => simulate::run(&design, pattern.as_deref(), out),
         Command::Check { design } => check::run(&design),
+        Command::Dynamics(args) => dynamics::run(args),
         Command::Sweep(args) => sweep::run(args),
         Command::Render(args) => render::run(args),
         Command::Inverse {

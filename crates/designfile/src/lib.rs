@@ -6,7 +6,8 @@
 //! checks the job options of a sweep plan, [`lab`] the lab files of `lce-design material` (a
 //! material point of the nematic law and its load path), [`thermal`] the `thermal` section,
 //! the route of a thermal design (heat solve → shell) and the field of a `lce-design sweep`.
-//! `describe` gives the summary that `lce-design check` prints; `geometry` measures the
+//! [`dynamics`] the `dynamics` section (its checks and the integrator's settings, floor and
+//! light schedule of a design). `describe` gives the summary that `lce-design check` prints; `geometry` measures the
 //! undeformed rectangle or annulus for the checks, `points` the points of the other kinds
 //! against their mesh; `shell` gives each geometry kind's named sets, length scale and mesh;
 //! `kinds` the names of the parts' kinds; `normal` the normal of a symmetry plane.
@@ -14,6 +15,7 @@
 pub mod build;
 mod describe;
 pub mod director;
+pub mod dynamics;
 pub mod error;
 mod format;
 mod geometry;

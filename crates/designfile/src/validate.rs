@@ -286,6 +286,7 @@ fn validate_rest(c: &Checker, d: &Design, h_e: f64) -> Check {
     // actuation (in a thermal design the zero strain with the thermal director), and the
     // thermal section (docs/design-files.md, "thermal")
     crate::thermal::check(d, c.file)?;
+    crate::dynamics::check(d, c.file)?;
     let a = &d.actuation;
     for (field, v) in [
         ("actuation.strain_parallel", a.strain_parallel),

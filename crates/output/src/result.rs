@@ -216,7 +216,7 @@ impl<X> ShapeResult<X> {
 }
 
 /// `probes`: each probe's node at the state.
-fn probes(built: &build::Built, state: &ShellState) -> BTreeMap<String, ProbeResult> {
+pub(crate) fn probes(built: &build::Built, state: &ShellState) -> BTreeMap<String, ProbeResult> {
     built
         .probes
         .iter()

@@ -13,7 +13,8 @@
 //! - `path`, `curve`, `lookup`: the plots of the path objective and of inverse design;
 //! - `material`: the plots of a material-point lab (`lce-design material`).
 //! - `temperature`: a thermal design's temperature on the shell's plan;
-//! - `sweep`: the quantities of a sweep against the swept value.
+//! - `sweep`: the quantities of a sweep against the swept value;
+//! - `dynamics`: a dynamic run's history against time and the GIF of its motion.
 //!
 //! Failures are a [`RenderError`]: bad data (`Input`) or a failed drawing or write (`Draw`);
 //! a failed picture leaves no file behind and an existing one untouched.
@@ -21,6 +22,7 @@
 mod chart;
 mod curve;
 mod deformed;
+mod dynamics;
 mod file;
 mod history;
 mod lookup;
@@ -40,6 +42,7 @@ mod tests;
 
 pub use curve::curve_png;
 pub use deformed::{deformed_cells_png, deformed_gif, deformed_png, shape_png, ShapeFrame};
+pub use dynamics::{dynamics_history_png, gif_frame, motion_gif, MAX_GIF_FRAMES};
 pub use file::pixels_per_metre;
 pub use history::history_png;
 pub use lookup::{lookup_png, LookupPoint};

@@ -81,6 +81,10 @@ pub struct Design {
     /// of the absorbed light instead of `actuation`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub thermal: Option<crate::thermal::Thermal>,
+    /// A motion in time (docs/design-files.md, "dynamics"): inertia, gravity, a light
+    /// schedule and a rigid floor, run by `lce-design dynamics`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dynamics: Option<crate::dynamics::DynamicsSection>,
     /// The file this design was read from (not part of the JSON); relative paths in the
     /// design (`illumination.path`) are resolved against its folder.
     #[serde(skip)]

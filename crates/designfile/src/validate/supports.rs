@@ -1,6 +1,7 @@
 //! The checks of a design's supports (docs/design-files.md, supports): an edge or a node
 //! each, the normal of a symmetric support, the DOFs of a fixed one, and at least one
-//! support against rigid motion (or three symmetry planes of independent normals).
+//! support against rigid motion (or three symmetry planes of independent normals) unless the
+//! design has a `dynamics` section.
 
 use super::{Check, Checker};
 use crate::schema::{Design, Normal, SupportKind};
@@ -70,12 +71,15 @@ pub(super) fn supports(c: &Checker, d: &Design, h_e: f64) -> Check {
             }
         }
     }
-    if !d.supports.iter().any(|s| {
-        matches!(
-            s.kind,
-            SupportKind::Clamped | SupportKind::Pinned | SupportKind::Fixed
-        )
-    }) && !symmetry_planes_span(d)
+    // a moving shell needs no support: its inertia holds every rigid motion
+    if d.dynamics.is_none()
+        && !d.supports.iter().any(|s| {
+            matches!(
+                s.kind,
+                SupportKind::Clamped | SupportKind::Pinned | SupportKind::Fixed
+            )
+        })
+        && !symmetry_planes_span(d)
     {
         return c.fail(
             "supports",

@@ -131,6 +131,20 @@ impl Contact {
         &self.iterate
     }
 
+    /// The multipliers and statuses of the last accepted state, which the next step starts
+    /// from.
+    pub fn accepted(&self) -> &[Multipliers] {
+        &self.committed
+    }
+
+    /// Put back the multipliers and statuses of an accepted state and its output (a
+    /// snapshot of the integrator, `dynamics::DynamicsSnapshot`).
+    pub(crate) fn restore(&mut self, accepted: Vec<Multipliers>, output: ContactOutput) {
+        self.committed = accepted;
+        self.iterate.clone_from(&self.committed);
+        self.output = output;
+    }
+
     /// Newton solves allowed per step.
     pub fn max_updates(&self) -> usize {
         self.max_updates

@@ -19,6 +19,10 @@ use crate::model::{ShellModel, ShellState, NODE_DOFS};
 use crate::nonlinear::norm;
 use crate::solver::{Newton, Start};
 
+mod snapshot;
+
+pub use snapshot::{ContactSnapshot, DynamicsSnapshot};
+
 /// The motion at one time: configuration, velocities and accelerations (six per node:
 /// translational, and spatial angular, zero on fixed DOFs), the energies, and the forces
 /// there that the next step needs.
@@ -370,6 +374,15 @@ impl<'m> Dynamics<'m> {
         end: f64,
         progress: &mut dyn FnMut(&StepReport),
     ) -> Result<(), DynamicsError> {
+        self.advance_to_with(end, &mut |report, _| progress(report))
+    }
+
+    /// [`Dynamics::advance_to`], reporting each accepted step with the motion it reached.
+    pub fn advance_to_with(
+        &mut self,
+        end: f64,
+        progress: &mut dyn FnMut(&StepReport, &Motion),
+    ) -> Result<(), DynamicsError> {
         let c = self.control;
         let mut rejected = 0;
         while end - self.motion.time > 1e-12 * end.abs().max(self.step) {
@@ -380,7 +393,7 @@ impl<'m> Dynamics<'m> {
                 Some(mut report) => {
                     report.rejected = rejected;
                     rejected = 0;
-                    progress(&report);
+                    progress(&report, &self.motion);
                     if report.iterations <= c.easy_iterations && report.contact_changes == 0 {
                         self.easy += 1;
                     } else {

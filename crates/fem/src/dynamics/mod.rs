@@ -3,7 +3,7 @@
 //! that the Newton driver solves (`step`), load schedules λ(t) (`schedule`), the forces of
 //! frictional contact with a rigid plane in a step (`coupling`, docs/theory.md §15) and the
 //! integrator that steps in time with adaptive step sizes and the Uzawa iterations of contact
-//! (`integrator`).
+//! (`integrator`), whose full state a snapshot takes and puts back (`DynamicsSnapshot`).
 
 mod alpha;
 mod coupling;
@@ -17,7 +17,7 @@ use thiserror::Error;
 
 pub use alpha::GeneralisedAlpha;
 pub use inertia::Inertia;
-pub use integrator::{Dynamics, Motion, StepReport};
+pub use integrator::{ContactSnapshot, Dynamics, DynamicsSnapshot, Motion, StepReport};
 pub use schedule::{LoadSchedule, RampHoldRamp};
 pub use step::DynamicStep;
 

@@ -130,7 +130,7 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 
 /// The checksum of a checkpoint without its `checksum` field: FNV-1a of its compact text,
 /// in 16 hex digits.
-fn checksum_of(v: &Value) -> Result<String, serde_json::Error> {
+pub(crate) fn checksum_of(v: &Value) -> Result<String, serde_json::Error> {
     Ok(format!(
         "{:016x}",
         fnv1a(serde_json::to_string(v)?.as_bytes())

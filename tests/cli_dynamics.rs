@@ -1,0 +1,297 @@
+//! Dynamics through a design file and the binary (docs/design-files.md, "dynamics" and
+//! "Output (`dynamics`)"), in mm, N, MPa, t and s:
+//! - a free strip falls as x₀ − ½gt² (every row of history.csv, 1e-8 of ½gT²): the
+//!   generalised-α scheme integrates a constant acceleration exactly (docs/theory.md §14);
+//! - a strip dropped 50 μm onto the floor and damped comes to rest carrying its weight
+//!   ρ h L W g (1e-6), its gap never below −gap_tolerance (docs/theory.md §15);
+//! - a run stopped by --stop-after and resumed gives the uninterrupted run's history.csv,
+//!   VTU frames and result (bitwise);
+//! - the VTU series and its motion.pvd index are well formed;
+//! - bad values exit 2 naming the field and its range; a failed run exits 1 naming its last
+//!   converged time, with its results written.
+
+mod common;
+use common::{result, run, run_ok, s, Scratch};
+use serde_json::{json, Value};
+
+const G: f64 = 9810.0;
+const DENSITY: f64 = 1e-9;
+const LENGTH: f64 = 10.0;
+const WIDTH: f64 = 4.0;
+const THICKNESS: f64 = 0.5;
+
+/// A light-free strip LENGTH × WIDTH × THICKNESS of 4 × 2 cells, E = 1 MPa, no supports,
+/// with the dynamics section `dynamics`.
+fn strip(dynamics: Value) -> Value {
+    json!({
+        "name": "strip",
+        "geometry": {"kind": "rectangle", "length": LENGTH, "width": WIDTH, "thickness": THICKNESS},
+        "mesh": {"nx": 4, "ny": 2, "element": "tri"},
+        "material": {"young": 1.0, "poisson": 0.3},
+        "actuation": {"strain_parallel": -0.05, "strain_perpendicular": 0.0, "director_deg": 0.0,
+                      "profile": {"kind": "linear"}},
+        "supports": [],
+        "probes": {"tip": [LENGTH, 0.5 * WIDTH, 0.0], "corner": [0.0, 0.0, 0.0]},
+        "illumination": {"kind": "uniform", "level": 1.0},
+        "dynamics": dynamics
+    })
+}
+
+/// The strip 50 μm above the floor z = −0.05 − h/2 (its lower face 50 μm above the floor),
+/// damped, μ = 0.3.
+fn dropped(duration: f64, light: Option<Value>) -> Value {
+    let mut d = json!({
+        "density": DENSITY, "gravity": [0.0, 0.0, -G],
+        "duration": duration, "step": 1e-3, "output_interval": duration / 5.0,
+        "rayleigh": {"mass": 500.0},
+        "newton_tolerance": 1e-11,
+        "floor": {"point": [0.0, 0.0, -0.05 - 0.5 * THICKNESS], "normal": [0.0, 0.0, 1.0],
+                  "penalty": 10.0, "gap_tolerance": 1e-7, "friction": 0.3,
+                  "friction_sets": [{"set": "x_max", "friction": 0.6}]}
+    });
+    if let Some(l) = light {
+        d["light"] = l;
+    }
+    strip(d)
+}
+
+fn write(dir: &Scratch, name: &str, design: &Value) -> std::path::PathBuf {
+    dir.write(name, &serde_json::to_string_pretty(design).unwrap())
+}
+
+/// history.csv: its header's names and its rows of numbers (an empty field as NaN).
+fn history(dir: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(dir.join("history.csv")).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| {
+            l.split(',')
+                .map(|v| v.parse().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    (header, rows)
+}
+
+fn column(header: &[String], name: &str) -> usize {
+    header.iter().position(|h| h == name).unwrap()
+}
+
+#[test]
+fn a_free_strip_falls_by_half_g_t_squared() {
+    let dir = Scratch::new("dynamics-fall");
+    let end = 0.1;
+    let design = write(
+        &dir,
+        "fall.json",
+        &strip(json!({
+            "density": DENSITY, "gravity": [0.0, 0.0, -G], "duration": end,
+            "step": 0.005, "max_step": 0.02, "output_interval": 0.025, "spectral_radius": 1.0
+        })),
+    );
+    let out = dir.join("out");
+    run_ok(&["dynamics", s(&design), "--out", s(&out)]);
+    let (header, rows) = history(&out);
+    let (t, z, cz) = (
+        column(&header, "time"),
+        column(&header, "tip_z"),
+        column(&header, "com_z"),
+    );
+    let scale = 0.5 * G * end * end;
+    let mut worst: f64 = 0.0;
+    for r in &rows {
+        let fall = 0.5 * G * r[t] * r[t];
+        worst = worst.max((r[z] + fall).abs()).max((r[cz] + fall).abs());
+    }
+    println!(
+        "{} rows to t = {}; largest error {worst:.2e} of ½gT² = {scale}",
+        rows.len(),
+        rows.last().unwrap()[t]
+    );
+    assert!(worst < 1e-8 * scale, "{worst}");
+    assert!((rows.last().unwrap()[t] - end).abs() < 1e-14);
+    // the steps grew from 0.005 after easy steps
+    let step = column(&header, "step");
+    assert!(rows.iter().any(|r| r[step] > 0.006), "the steps grew");
+    let r = result(&out);
+    assert_eq!(r["status"], "converged");
+    assert_eq!(r["dynamics"]["status"], "finished");
+    assert_eq!(r["dynamics"]["final_time"].as_f64(), Some(end));
+    assert_eq!(r["dynamics"]["steps"].as_u64(), Some(rows.len() as u64 - 1));
+}
+
+#[test]
+fn a_strip_dropped_on_the_floor_comes_to_rest_carrying_its_weight() {
+    let dir = Scratch::new("dynamics-drop");
+    let design = write(&dir, "drop.json", &dropped(0.25, None));
+    let out = dir.join("out");
+    run_ok(&["dynamics", s(&design), "--out", s(&out)]);
+    let r = result(&out);
+    let force: Vec<f64> = r["dynamics"]["contact"]["force"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let weight = DENSITY * THICKNESS * LENGTH * WIDTH * G;
+    let error = ((force[2] - weight).powi(2) + force[0].powi(2) + force[1].powi(2)).sqrt() / weight;
+    let (header, rows) = history(&out);
+    let gap = column(&header, "min_gap");
+    let lowest = rows.iter().map(|r| r[gap]).fold(f64::INFINITY, f64::min);
+    println!(
+        "contact force {force:?} against the weight {weight:.6e}: error {error:.2e}; lowest gap {lowest:.2e}; {} steps",
+        rows.len() - 1
+    );
+    assert!(error < 1e-6, "{error}");
+    assert!(lowest >= -1e-7, "{lowest}");
+    assert_eq!(
+        r["dynamics"]["contact"]["nodes_in_contact"].as_u64(),
+        Some(15)
+    );
+    for f in ["history.png", "motion.gif", "motion.pvd", "design.json"] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+}
+
+#[test]
+fn the_vtu_series_and_its_index_are_well_formed() {
+    let dir = Scratch::new("dynamics-vtu");
+    let design = write(&dir, "drop.json", &dropped(0.01, None));
+    let out = dir.join("out");
+    run_ok(&["dynamics", s(&design), "--out", s(&out)]);
+    let pvd = std::fs::read_to_string(out.join("motion.pvd")).unwrap();
+    assert!(pvd.starts_with("<?xml") && pvd.contains("<VTKFile type=\"Collection\""));
+    assert!(pvd.trim_end().ends_with("</VTKFile>"));
+    let entries: Vec<(f64, String)> = pvd
+        .lines()
+        .filter(|l| l.contains("<DataSet"))
+        .map(|l| {
+            let attr = |name: &str| {
+                let start = l.find(&format!("{name}=\"")).unwrap() + name.len() + 2;
+                l[start..start + l[start..].find('"').unwrap()].to_string()
+            };
+            (attr("timestep").parse().unwrap(), attr("file"))
+        })
+        .collect();
+    // frame 0 at t = 0 and one per output interval
+    assert_eq!(entries.len(), 6);
+    for (k, (t, file)) in entries.iter().enumerate() {
+        assert!((t - 0.002 * k as f64).abs() < 1e-15, "{t}");
+        let vtu = std::fs::read_to_string(out.join(file)).unwrap();
+        assert!(vtu.contains("<VTKFile type=\"UnstructuredGrid\""), "{file}");
+        assert!(vtu.contains("NumberOfPoints=\"15\"") && vtu.contains("NumberOfCells=\"16\""));
+        for field in ["displacement", "velocity", "light"] {
+            assert!(
+                vtu.contains(&format!("Name=\"{field}\"")),
+                "{file}: {field}"
+            );
+        }
+    }
+    assert_eq!(result(&out)["dynamics"]["frames"].as_u64(), Some(5));
+}
+
+#[test]
+fn a_stopped_and_resumed_run_equals_the_uninterrupted_one() {
+    let dir = Scratch::new("dynamics-resume");
+    let light = json!({"loading": 0.004, "hold": 0.002, "unloading": 0.002, "period": 0.01});
+    let design = write(&dir, "drop.json", &dropped(0.02, Some(light)));
+    let whole = dir.join("whole");
+    let split = dir.join("split");
+    run_ok(&["dynamics", s(&design), "--out", s(&whole)]);
+    run_ok(&[
+        "dynamics",
+        s(&design),
+        "--out",
+        s(&split),
+        "--stop-after",
+        "2",
+    ]);
+    let stopped = result(&split);
+    assert_eq!(stopped["status"], "max_iterations");
+    assert_eq!(stopped["dynamics"]["status"], "stopped");
+    assert_eq!(stopped["dynamics"]["frames"].as_u64(), Some(2));
+    run_ok(&["dynamics", s(&design), "--resume", s(&split)]);
+    let read = |d: &std::path::Path, f: &str| std::fs::read(d.join(f)).unwrap();
+    assert_eq!(read(&whole, "history.csv"), read(&split, "history.csv"));
+    for k in 0..=5 {
+        let f = format!("frames/frame-{k:05}.vtu");
+        assert_eq!(read(&whole, &f), read(&split, &f), "{f}");
+    }
+    let (a, b) = (result(&whole), result(&split));
+    for field in ["dynamics", "probes", "strain_energy"] {
+        assert_eq!(a[field], b[field], "{field}");
+    }
+    // a checkpoint of another design is refused
+    let other = write(&dir, "other.json", &dropped(0.03, None));
+    let (code, text) = run(&["dynamics", s(&other), "--resume", s(&split)]);
+    assert_eq!(code, 2, "{text}");
+    assert!(text.contains("another design"), "{text}");
+}
+
+#[test]
+fn bad_values_exit_2_naming_the_field_and_a_failed_run_exits_1() {
+    let dir = Scratch::new("dynamics-bad");
+    let cases: [(&str, Value, &str); 6] = [
+        ("density", json!(0.0), "must be > 0"),
+        ("step", json!(1.0), "in (0, duration"),
+        ("spectral_radius", json!(1.5), "in [0, 1]"),
+        ("output_interval", json!(1e-9), "at most 10000 frames"),
+        (
+            "light",
+            json!({"loading": 0.1, "hold": 0.1, "unloading": 0.1, "period": 0.2}),
+            "loading + hold + unloading",
+        ),
+        (
+            "floor",
+            json!({"point": [0.0, 0.0, 1.0], "normal": [0.0, 0.0, 1.0], "penalty": 10.0,
+                   "gap_tolerance": 1e-7}),
+            "behind the floor",
+        ),
+    ];
+    for (field, value, message) in cases {
+        let mut d = dropped(0.25, None);
+        d["dynamics"][field] = value;
+        let design = write(&dir, "bad.json", &d);
+        let (code, text) = run(&["dynamics", s(&design), "--out", s(&dir.join("out"))]);
+        assert_eq!(code, 2, "{field}: {text}");
+        assert!(
+            text.contains("bad.json") && text.contains(&format!("dynamics.{field}")),
+            "{field}: {text}"
+        );
+        assert!(text.contains(message), "{field}: {text}");
+    }
+    let mut d = dropped(0.25, None);
+    d["dynamics"]["floor"]["friction_sets"][0]["set"] = json!("tip");
+    let design = write(&dir, "bad.json", &d);
+    let (code, text) = run(&["dynamics", s(&design)]);
+    assert_eq!(code, 2, "{text}");
+    assert!(text.contains("dynamics.floor.friction_sets[0].set") && text.contains("x_max"));
+    let mut d = dropped(0.25, None);
+    d.as_object_mut().unwrap().remove("dynamics");
+    d["supports"] = json!([{"edge": "x_min", "kind": "clamped"}]);
+    let design = write(&dir, "bad.json", &d);
+    let (code, text) = run(&["dynamics", s(&design)]);
+    assert_eq!(code, 2, "{text}");
+    assert!(text.contains("field 'dynamics'"), "{text}");
+
+    // one Newton solve per step and no step cutting: the step that meets the floor fails
+    let mut d = dropped(0.25, None);
+    d["dynamics"]["floor"]["max_updates"] = json!(1);
+    d["dynamics"]["min_step"] = json!(1e-3);
+    let design = write(&dir, "fails.json", &d);
+    let out = dir.join("fails");
+    let (code, text) = run(&["dynamics", s(&design), "--out", s(&out)]);
+    assert_eq!(code, 1, "{text}");
+    let r = result(&out);
+    let last = r["dynamics"]["last_converged_time"].as_f64().unwrap();
+    assert!(last > 0.0 && last < 0.05, "{last}");
+    assert!(
+        text.contains(&format!("the last converged time is {last}")),
+        "{text}"
+    );
+    assert_eq!(r["status"], "solve_failed");
+    assert_eq!(r["dynamics"]["status"], "failed");
+    let (_, rows) = history(&out);
+    assert_eq!(rows.last().unwrap()[0], last);
+}
