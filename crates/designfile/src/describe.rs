@@ -368,6 +368,9 @@ fn describe(d: &Design) -> String {
         ),
     };
     let _ = writeln!(w, "illumination: {illum}");
+    if let Some(s) = &d.dynamics {
+        w.push_str(&crate::dynamics::describe(s));
+    }
     if let Some(o) = &d.objective {
         let l = d.geometry.length_scale();
         let t = match o {

@@ -21,7 +21,7 @@ pub const MAX_GIF_FRAMES: usize = 100;
 /// last, so that the GIF has at most MAX_GIF_FRAMES frames.
 pub fn gif_frame(frame: usize, count: usize) -> bool {
     let stride = count.div_ceil(MAX_GIF_FRAMES - 2).max(1);
-    frame == count || frame % stride == 0
+    frame == count || frame.is_multiple_of(stride)
 }
 
 /// history.png: one panel per quantity group of `rows` (probes `names`) against time.

@@ -4,7 +4,8 @@
 //! (docs/theory.md §15).
 //!
 //! - [`DynamicsSection`] and its parts are the serde types of the section;
-//! - `check` validates them (pure, like `validate`);
+//! - `check` validates them (pure, like `validate`), `describe` gives their lines of
+//!   `lce-design check`;
 //! - [`run`] turns a checked section and the design's model into the integrator's settings,
 //!   the contact, the load schedule and the output times ([`DynamicsRun`]).
 //!
@@ -13,9 +14,11 @@
 //! seconds and accelerations in mm/s² (g = 9810 mm/s²).
 
 mod check;
+mod describe;
 mod run;
 
 pub(crate) use check::check;
+pub(crate) use describe::describe;
 pub use run::{run, DynamicsRun};
 
 use serde::{Deserialize, Serialize};
