@@ -23,7 +23,7 @@ use crate::nullable;
 /// The file name in the run folder.
 pub const FILE: &str = "dynamics-checkpoint.json";
 
-const VERSION: u32 = 1;
+const VERSION: u32 = 2;
 const KIND: &str = "dynamics";
 
 /// What a dynamics checkpoint holds.
@@ -67,6 +67,9 @@ struct SnapshotRecord {
     internal: Vec<f64>,
     external: Vec<f64>,
     stiffness: Option<Vec<f64>>,
+    /// The light level and the strain's effective level of each design cell.
+    light: Vec<f64>,
+    levels: Vec<f64>,
     step: f64,
     easy_steps: usize,
     contact: Option<ContactRecord>,
@@ -224,6 +227,8 @@ impl SnapshotRecord {
             internal: s.internal.clone(),
             external: s.external.clone(),
             stiffness: s.stiffness.clone(),
+            light: s.light.clone(),
+            levels: s.levels.clone(),
             step: s.step,
             easy_steps: s.easy_steps,
             contact: s.contact.as_ref().map(ContactRecord::of),
@@ -256,6 +261,8 @@ impl SnapshotRecord {
             internal: self.internal,
             external: self.external,
             stiffness: self.stiffness,
+            light: self.light,
+            levels: self.levels,
             step: self.step,
             easy_steps: self.easy_steps,
             contact: self.contact.map(ContactRecord::snapshot),

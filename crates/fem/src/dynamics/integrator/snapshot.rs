@@ -1,6 +1,6 @@
 //! The integrator's full state at an accepted time, taken and put back (docs/theory.md §14):
 //! the motion (configuration, velocities, accelerations, energies and the forces the next
-//! step starts from), the step size the next step tries with the count of easy steps behind
+//! step starts from, the light and the strain's levels of its kinetics), the step size the next step tries with the count of easy steps behind
 //! it, and with contact the multipliers and statuses of the last accepted state and its
 //! output (docs/theory.md §15). A run restored from a snapshot takes the same steps with the
 //! same numbers as the run it was taken from.
@@ -33,6 +33,11 @@ pub struct DynamicsSnapshot {
     pub external: Vec<f64>,
     /// The tangent stiffness values at q, kept when the damping is proportional to it.
     pub stiffness: Option<Vec<f64>>,
+    /// The light field's level I_c of each design cell (the start of the next step's
+    /// kinetics).
+    pub light: Vec<f64>,
+    /// The effective level s_c of each design cell (the strain's state with kinetics).
+    pub levels: Vec<f64>,
     /// The step size the next step tries.
     pub step: f64,
     /// Consecutive easy steps since the last growth or failure.
@@ -53,6 +58,8 @@ impl Dynamics<'_> {
             internal: m.internal.clone(),
             external: m.external.clone(),
             stiffness: m.stiffness.clone(),
+            light: m.light.clone(),
+            levels: m.levels.clone(),
             step: self.step,
             easy_steps: self.easy,
             contact: self.contact.as_ref().map(|c| ContactSnapshot {
@@ -77,7 +84,9 @@ impl Dynamics<'_> {
             && s.internal.len() == eqs
             && s.external.len() == eqs
             && s.stiffness.as_ref().is_none_or(|k| k.len() == pattern)
-            && s.stiffness.is_some() == self.motion.stiffness.is_some();
+            && s.stiffness.is_some() == self.motion.stiffness.is_some()
+            && s.light.len() == self.model.n_cells()
+            && s.levels.len() == self.model.n_cells();
         if !fits {
             return Err(DynamicsError::InvalidSettings(format!(
                 "the snapshot does not fit the model of {n} nodes and {eqs} equations"
@@ -117,6 +126,8 @@ impl Dynamics<'_> {
             external: s.external,
             stiffness: s.stiffness,
             contact,
+            light: s.light,
+            levels: s.levels,
         };
         self.step = s.step;
         self.easy = s.easy_steps;
