@@ -7,6 +7,8 @@
 //! - a run stopped by --stop-after and resumed gives the uninterrupted run's history.csv,
 //!   VTU frames and result (bitwise);
 //! - the VTU series and its motion.pvd index are well formed;
+//! - light from a direction lights the faces toward it (max(0, −n·l) × intensity) on its
+//!   sector only, and the strain follows the light with its response time as 1 − e^(−t/τ);
 //! - bad values exit 2 naming the field and its range; a failed run exits 1 naming its last
 //!   converged time, with its results written.
 
@@ -232,7 +234,14 @@ fn a_stopped_and_resumed_run_equals_the_uninterrupted_one() {
 #[test]
 fn bad_values_exit_2_naming_the_field_and_a_failed_run_exits_1() {
     let dir = Scratch::new("dynamics-bad");
-    let cases: [(&str, Value, &str); 6] = [
+    let light = |extra: Value| {
+        let mut l = json!({"loading": 0.01, "unloading": 0.01});
+        for (k, v) in extra.as_object().unwrap() {
+            l[k] = v.clone();
+        }
+        l
+    };
+    let cases: [(&str, Value, &str); 11] = [
         ("density", json!(0.0), "must be > 0"),
         ("step", json!(1.0), "in (0, duration"),
         ("spectral_radius", json!(1.5), "in [0, 1]"),
@@ -241,6 +250,31 @@ fn bad_values_exit_2_naming_the_field_and_a_failed_run_exits_1() {
             "light",
             json!({"loading": 0.1, "hold": 0.1, "unloading": 0.1, "period": 0.2}),
             "loading + hold + unloading",
+        ),
+        (
+            "light",
+            light(json!({"direction": [0.0, 0.0, 0.0]})),
+            "light.direction': must be a non-zero vector",
+        ),
+        (
+            "light",
+            light(json!({"direction": [0.0, 0.0, -1.0], "sector_deg": 200.0})),
+            "light.sector_deg': must be in (0, 180]",
+        ),
+        (
+            "light",
+            light(json!({"sector_deg": 90.0})),
+            "light.sector_deg': is given only with a light direction",
+        ),
+        (
+            "light",
+            light(json!({"response_time": -1.0})),
+            "light.response_time': must be >= 0",
+        ),
+        (
+            "light",
+            light(json!({"intensity": -0.5})),
+            "light.intensity': must be >= 0",
         ),
         (
             "floor",
@@ -294,4 +328,105 @@ fn bad_values_exit_2_naming_the_field_and_a_failed_run_exits_1() {
     assert_eq!(r["dynamics"]["status"], "failed");
     let (_, rows) = history(&out);
     assert_eq!(rows.last().unwrap()[0], last);
+}
+
+/// The RangeMin and RangeMax of the cell scalar `name` of a VTU frame.
+fn cell_range(path: &std::path::Path, name: &str) -> (f64, f64) {
+    let vtu = std::fs::read_to_string(path).unwrap();
+    let at = vtu
+        .find(&format!("Name=\"{name}\""))
+        .unwrap_or_else(|| panic!("{}: no {name}", path.display()));
+    let tag = &vtu[at..at + vtu[at..].find('>').unwrap()];
+    let attr = |a: &str| -> f64 {
+        let start = tag.find(&format!("{a}=\"")).unwrap() + a.len() + 2;
+        tag[start..start + tag[start..].find('"').unwrap()]
+            .parse()
+            .unwrap()
+    };
+    (attr("RangeMin"), attr("RangeMax"))
+}
+
+/// A free strip without gravity under the light `light` switched on at t = 0 and held, in
+/// fixed steps of 1 ms to `duration`, run into `out`.
+fn lit_strip(dir: &Scratch, name: &str, light: Value, duration: f64) -> std::path::PathBuf {
+    let design = write(
+        dir,
+        &format!("{name}.json"),
+        &strip(json!({
+            "density": DENSITY, "duration": duration, "step": 1e-3,
+            "output_interval": 1e-3, "light": light
+        })),
+    );
+    let out = dir.join(name);
+    run_ok(&["dynamics", s(&design), "--out", s(&out)]);
+    out
+}
+
+/// Light from a direction and the strain's kinetics through the design file
+/// (docs/theory.md §14):
+/// - on the flat strip (normal +z) light travelling at a = 60° from −z, at intensity 0.5, is
+///   at max(0, −n·l) × 0.5 = 0.5 cos a on every cell at t = 0 (1e-14);
+/// - light travelling up (+z) meets only the back faces, and light on a 90° sector about
+///   a direction 60° off the normal lights nothing: the strip stays flat (tip_z = 0 at every
+///   step);
+/// - with τ = 10 ms under light held at 1 the strain's level is 1 − e^(−t/τ) at each output
+///   time (1e-12: the kinetics is exact for a light constant over a step).
+#[test]
+fn a_light_from_a_direction_lights_the_faces_toward_it_and_the_strain_follows_with_tau() {
+    let dir = Scratch::new("dynamics-light");
+    let a = 60f64.to_radians();
+    let on = |extra: Value| {
+        let mut l = json!({"loading": 0.0, "hold": 1.0, "unloading": 0.0});
+        for (k, v) in extra.as_object().unwrap() {
+            l[k] = v.clone();
+        }
+        l
+    };
+    let slanted = lit_strip(
+        &dir,
+        "slanted",
+        on(json!({"direction": [a.sin(), 0.0, -a.cos()], "intensity": 0.5})),
+        0.002,
+    );
+    let (lo, hi) = cell_range(&slanted.join("frames/frame-00000.vtu"), "light");
+    println!("slanted: light in [{lo}, {hi}] against {}", 0.5 * a.cos());
+    assert!((lo - 0.5 * a.cos()).abs() < 1e-14 && (hi - 0.5 * a.cos()).abs() < 1e-14);
+    let (_, rows) = history(&slanted);
+    assert!(rows.last().unwrap()[column(&history(&slanted).0, "tip_z")].abs() > 1e-6);
+
+    for (name, extra) in [
+        ("below", json!({"direction": [0.0, 0.0, 1.0]})),
+        (
+            "sector",
+            json!({"direction": [a.sin(), 0.0, -a.cos()], "sector_deg": 90.0}),
+        ),
+    ] {
+        let out = lit_strip(&dir, name, on(extra), 0.003);
+        let (header, rows) = history(&out);
+        let tip = column(&header, "tip_z");
+        assert!(rows.iter().all(|r| r[tip] == 0.0), "{name}");
+        for k in 0..=3 {
+            let f = out.join(format!("frames/frame-{k:05}.vtu"));
+            assert_eq!(cell_range(&f, "light"), (0.0, 0.0), "{name} frame {k}");
+        }
+    }
+
+    let tau = 0.01;
+    let slow = lit_strip(&dir, "kinetics", on(json!({"response_time": tau})), 0.005);
+    let mut worst: f64 = 0.0;
+    for k in 0..=5 {
+        let t = 1e-3 * k as f64;
+        let (lo, hi) = cell_range(
+            &slow.join(format!("frames/frame-{k:05}.vtu")),
+            "strain_level",
+        );
+        let exact = -(-t / tau).exp_m1();
+        worst = worst.max((lo - exact).abs()).max((hi - exact).abs());
+        assert_eq!(
+            cell_range(&slow.join(format!("frames/frame-{k:05}.vtu")), "light"),
+            (1.0, 1.0)
+        );
+    }
+    println!("kinetics: largest error of the strain's level {worst:.2e}");
+    assert!(worst < 1e-12, "{worst}");
 }

@@ -9,7 +9,7 @@ use anyhow::Context;
 use lce_designfile::build::Built;
 use lce_designfile::dynamics::DynamicsRun;
 use lce_designfile::Design;
-use lce_fem::dynamics::{LoadSchedule, Motion};
+use lce_fem::dynamics::Motion;
 use lce_output::dynamics::{
     write_frame, write_history, write_pvd, Counters, DynamicsResult, HistoryRow, RunEnd,
 };
@@ -39,7 +39,6 @@ pub(super) struct RunFiles<'a> {
     design: &'a Design,
     built: &'a Built,
     level: &'a [f64],
-    schedule: Box<dyn LoadSchedule>,
     /// The time of each frame, frame 0 at t = 0.
     times: Vec<f64>,
     names: Vec<String>,
@@ -61,7 +60,6 @@ impl<'a> RunFiles<'a> {
             design,
             built,
             level,
-            schedule: plan.schedule(),
             times: std::iter::once(0.0)
                 .chain(plan.output_times.iter().copied())
                 .collect(),
@@ -78,15 +76,8 @@ impl<'a> RunFiles<'a> {
     /// frames/frame-KKKKK.vtu of frame `k` at `motion`, and motion.pvd listing frames 0 to k.
     pub fn frame(&self, k: usize, motion: &Motion) -> Result<(), CommandError> {
         let name = |k: usize| format!("frames/frame-{k:05}.vtu");
-        let factor = self.schedule.factor(motion.time);
-        write_frame(
-            &self.dir.join(name(k)),
-            &self.built.model.mesh,
-            motion,
-            self.level,
-            factor,
-        )
-        .context("writing a VTU frame")?;
+        write_frame(&self.dir.join(name(k)), &self.built.model.mesh, motion)
+            .context("writing a VTU frame")?;
         let entries: Vec<(f64, String)> = (0..=k).map(|j| (self.times[j], name(j))).collect();
         write_pvd(&self.dir.join("motion.pvd"), &entries).context("writing motion.pvd")?;
         Ok(())

@@ -201,5 +201,31 @@ fn check_light(f: &Fields, l: &LightSchedule) -> Check {
     if l.cycles < 1 {
         return f.fail("dynamics.light.cycles", "must be >= 1 (got 0)");
     }
+    f.nonnegative("dynamics.light.intensity", l.intensity)?;
+    f.nonnegative("dynamics.light.response_time", l.response_time)?;
+    match &l.direction {
+        Some(v) => {
+            f.vector("dynamics.light.direction", v)?;
+            if v.iter().all(|c| *c == 0.0) {
+                return f.fail(
+                    "dynamics.light.direction",
+                    "must be a non-zero vector (got [0, 0, 0])",
+                );
+            }
+            f.range(
+                "dynamics.light.sector_deg",
+                l.sector(),
+                "in (0, 180]",
+                |v| v > 0.0 && v <= 180.0,
+            )?;
+        }
+        None if l.sector_deg.is_some() => {
+            return f.fail(
+                "dynamics.light.sector_deg",
+                "is given only with a light direction (dynamics.light.direction)",
+            );
+        }
+        None => {}
+    }
     Ok(())
 }

@@ -51,12 +51,26 @@ pub(crate) fn describe(s: &DynamicsSection) -> String {
     }
     let light = match &s.light {
         Some(l) => format!(
-            "ramp up {}, hold {}, ramp down {}, period {}, {} cycle(s)",
+            "ramp up {}, hold {}, ramp down {}, period {}, {} cycle(s), intensity {}{}{}",
             num(l.loading),
             num(l.hold),
             num(l.unloading),
             num(l.period()),
-            l.cycles
+            l.cycles,
+            num(l.intensity),
+            match &l.direction {
+                Some(v) => format!(
+                    ", from the direction {} on the sector {} deg facing it, self-shadowing",
+                    vec_str(v),
+                    num(l.sector())
+                ),
+                None => String::new(),
+            },
+            if l.response_time > 0.0 {
+                format!(", strain response time {}", num(l.response_time))
+            } else {
+                String::new()
+            }
         ),
         None => "off (no light schedule)".into(),
     };

@@ -6,6 +6,7 @@
 //! - [`DynamicsSection`] and its parts are the serde types of the section;
 //! - `check` validates them (pure, like `validate`), `describe` gives their lines of
 //!   `lce-design check`;
+//! - `light` is the light from a direction on a lit sector;
 //! - [`run`] turns a checked section and the design's model into the integrator's settings,
 //!   the contact, the load schedule and the output times ([`DynamicsRun`]).
 //!
@@ -15,6 +16,7 @@
 
 mod check;
 mod describe;
+mod light;
 mod run;
 
 pub(crate) use check::check;
@@ -142,7 +144,10 @@ pub struct FrictionSet {
     pub friction: f64,
 }
 
-/// The light's ramp-hold-ramp cycle, repeated `cycles` times with the period `period`.
+/// The light's ramp-hold-ramp cycle, repeated `cycles` times with the period `period`; with
+/// a `direction`, light travelling along it onto the design's lit cells (docs/theory.md §14,
+/// "Light from a direction"), and with a `response_time`, the strain's first-order kinetics
+/// ("Kinetics of the strain").
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LightSchedule {
@@ -155,6 +160,26 @@ pub struct LightSchedule {
     pub period: Option<f64>,
     #[serde(default = "default_cycles")]
     pub cycles: usize,
+    /// The direction l the light travels in (absent: the design's illumination as given,
+    /// whatever the shape). With it a cell is at max(0, −n·l) v × its illumination level ×
+    /// `intensity` × λ(t), n its current normal and v = 0 where another part of the shell
+    /// shades it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub direction: Option<Vec3>,
+    /// The intensity the illumination's levels are scaled by.
+    #[serde(default = "default_intensity")]
+    pub intensity: f64,
+    /// With a direction: only the cells whose normal is within sector_deg / 2 of −l (the
+    /// sector facing the light) are lit (absent: 180, every cell facing the light).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sector_deg: Option<f64>,
+    /// τ of the strain's kinetics, τ ds/dt = I − s (0: the strain follows the light).
+    #[serde(default)]
+    pub response_time: f64,
+}
+
+fn default_intensity() -> f64 {
+    1.0
 }
 
 impl LightSchedule {
@@ -162,6 +187,11 @@ impl LightSchedule {
     pub fn period(&self) -> f64 {
         self.period
             .unwrap_or(self.loading + self.hold + self.unloading)
+    }
+
+    /// The lit sector θ (degrees) of a directional light.
+    pub fn sector(&self) -> f64 {
+        self.sector_deg.unwrap_or(180.0)
     }
 }
 

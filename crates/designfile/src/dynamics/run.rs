@@ -7,12 +7,14 @@ use std::path::Path;
 
 use lce_fem::contact::{ContactSettings, Friction, RigidContact, RigidPlane};
 use lce_fem::dynamics::{
-    Dynamics, DynamicsError, DynamicsSettings, LoadSchedule, RampHoldRamp, Rayleigh, StepControl,
+    DirectionalLight, Dynamics, DynamicsError, DynamicsSettings, FixedLight, LightField,
+    LoadSchedule, RampHoldRamp, Rayleigh, StepControl,
 };
 use lce_fem::model::{ShellModel, ShellState, NODE_DOFS};
 use lce_fem::solver::NewtonSettings;
 use nalgebra::Vector3;
 
+use super::light::SectorLight;
 use super::{DynamicsSection, Floor};
 use crate::error::DesignError;
 use crate::format::num;
@@ -26,6 +28,13 @@ pub struct DynamicsRun {
     pub contact: Option<RigidContact>,
     /// The light's cycle and the number of cycles (None: the light stays off).
     pub light: Option<(RampHoldRamp, usize)>,
+    /// The direction the light travels in and cos(θ/2) of its lit sector θ (None: the
+    /// illumination as given, whatever the shape).
+    pub direction: Option<(Vector3<f64>, f64)>,
+    /// The factor of the illumination's levels.
+    pub intensity: f64,
+    /// τ of the strain's kinetics (0: none).
+    pub response_time: f64,
     /// The velocity of every node at t = 0.
     pub initial_velocity: Vector3<f64>,
     /// The end time.
@@ -62,10 +71,24 @@ pub fn run(d: &Design, model: &ShellModel, file: &Path) -> Result<DynamicsRun, D
                 .map_err(|e| invalid("dynamics.light", e.to_string()))
         })
         .transpose()?;
+    let direction = s.light.and_then(|l| {
+        l.direction.map(|v| {
+            let theta = l.sector();
+            let cos_half = if theta >= 180.0 {
+                0.0
+            } else {
+                (0.5 * theta).to_radians().cos()
+            };
+            (Vector3::from(v), cos_half)
+        })
+    });
     Ok(DynamicsRun {
         settings: settings(s),
         contact,
         light,
+        direction,
+        intensity: s.light.map_or(1.0, |l| l.intensity),
+        response_time: s.light.map_or(0.0, |l| l.response_time),
         initial_velocity: Vector3::from(s.initial_velocity.unwrap_or_default()),
         duration: s.duration,
         output_times: s.output_times(),
@@ -172,7 +195,26 @@ impl DynamicsRun {
         }
     }
 
-    /// The integrator of `model` under the illumination `level`, with the floor if there is
+    /// The light field of the illumination `level` scaled by the intensity and λ(t): from
+    /// the direction on the lit sector (`SectorLight`) or, without one, fixed (`FixedLight`).
+    fn light_field(&self, level: &[f64]) -> Result<Box<dyn LightField>, DynamicsError> {
+        let levels: Vec<f64> = level.iter().map(|l| l * self.intensity).collect();
+        Ok(match self.direction {
+            Some((direction, cos_half)) => Box::new(SectorLight {
+                light: DirectionalLight::new(direction, Box::new(|_: f64| 1.0))?,
+                levels,
+                schedule: self.schedule(),
+                cos_half,
+            }),
+            None => Box::new(FixedLight {
+                illumination: levels,
+                schedule: self.schedule().into(),
+            }),
+        })
+    }
+
+    /// The integrator of `model` under the illumination `level` (with the light's
+    /// direction, intensity and kinetics if the section gives them), with the floor if there is
     /// one, at t = 0 in the reference configuration with the initial velocity (translations
     /// of every node).
     pub fn dynamics<'m>(
@@ -180,7 +222,16 @@ impl DynamicsRun {
         model: &'m ShellModel,
         level: &[f64],
     ) -> Result<Dynamics<'m>, DynamicsError> {
+        let plain = self.direction.is_none() && self.intensity == 1.0 && self.response_time == 0.0;
         let mut dynamics = match &self.contact {
+            _ if !plain => Dynamics::with_light(
+                model,
+                self.light_field(level)?,
+                self.response_time,
+                self.schedule(),
+                self.settings,
+                self.contact.as_ref(),
+            )?,
             Some(c) => Dynamics::with_contact(model, level, self.schedule(), self.settings, c)?,
             None => Dynamics::new(model, level, self.schedule(), self.settings)?,
         };

@@ -134,15 +134,11 @@ pub fn write_history(path: &Path, names: &[String], rows: &[HistoryRow]) -> std:
 }
 
 /// Writes one frame of the series (.vtu): the shell at `motion`, with the point vectors
-/// `displacement` and `velocity` and the cell scalar `light`, the illumination `level`
-/// scaled by the light's factor `factor` at that time.
-pub fn write_frame(
-    path: &Path,
-    mesh: &Mesh,
-    motion: &Motion,
-    level: &[f64],
-    factor: f64,
-) -> Result<(), VtuError> {
+/// `displacement` and `velocity` and the cell scalars `light`, the light level I_c of each
+/// cell at that time (for a light from a direction, its exposure on the configuration the
+/// step started from, docs/theory.md §14), and `strain_level`, the effective level s_c the
+/// strain follows (I_c without kinetics).
+pub fn write_frame(path: &Path, mesh: &Mesh, motion: &Motion) -> Result<(), VtuError> {
     let x = &motion.state.positions;
     let points: Vec<[f64; 3]> = x.iter().map(|p| (*p).into()).collect();
     let displacement: Vec<[f64; 3]> = (0..mesh.n_nodes())
@@ -153,13 +149,12 @@ pub fn write_frame(
         .chunks(6)
         .map(|v| [v[0], v[1], v[2]])
         .collect();
-    let light: Vec<f64> = level.iter().map(|l| factor * l).collect();
     write_vtu(
         path,
         &points,
         &mesh.cells,
         &[("displacement", &displacement), ("velocity", &velocity)],
-        &[("light", &light)],
+        &[("light", &motion.light), ("strain_level", &motion.levels)],
     )
 }
 
