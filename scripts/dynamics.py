@@ -1,0 +1,462 @@
+#!/usr/bin/env python3
+"""The three light-driven devices and their studies (designs/dynamics/jump.json, crawl.json,
+roll.json), by one command:
+
+    python3 scripts/dynamics.py          # builds lce-design, runs everything, writes the docs
+    python3 scripts/dynamics.py --reuse  # the same from the runs already in out/dynamics/
+
+Runs each shipped design through `lce-design dynamics` into out/dynamics/<name>/ (its
+history.csv, VTU series and motion.gif), then small parameter sweeps of copies of the designs
+with one field changed (written to out/dynamics/sweeps/):
+
+- jump: the light's loading time 2-50 ms on the 10 mm strip, and the strip's length 5-20 mm
+  (one cell per mm) at 5 ms; the steps are 1/40 of the loading time, at most 1/25 of the
+  strip's first free-free bending period 2 pi / omega_1, omega_1 = 4.730^2 sqrt(E h^2 /
+  (12 rho)) / L^2; the height is the largest over the steps of the smallest gap of any node
+  to the floor (the lowest point's height), and the strip left the floor when it exceeds the
+  gap tolerance;
+- crawl: one light cycle for pairs of friction coefficients (front foot, rest) including
+  mu = 0 everywhere, and the shipped pair with a tenth of the light strain;
+- roll: the lit sector theta 30-180 deg and a tenth of the light intensity, over 200 ms.
+
+Writes the plots and the GIFs to docs/results/dynamics-*.png|gif, the numbers to
+docs/results/dynamics-*.csv, and docs/results-dynamics.md with the thesis's findings beside
+these runs' and the wall time of each run.
+"""
+import copy
+import csv
+import json
+import math
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.ticker import NullFormatter, ScalarFormatter  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+OUT = ROOT / "out" / "dynamics"
+SWEEPS = OUT / "sweeps"
+PICS = ROOT / "docs" / "results"
+DOC = ROOT / "docs" / "results-dynamics.md"
+BIN = ROOT / "target" / "release" / "lce-design"
+DESIGNS = ROOT / "designs" / "dynamics"
+
+# the film's values (designs/dynamics/*.json): E (MPa), h (mm), rho (t/mm^3)
+YOUNG, THICKNESS, DENSITY = 1.0, 0.5, 1e-9
+
+
+def load(name):
+    return json.loads((DESIGNS / f"{name}.json").read_text())
+
+
+REUSE = "--reuse" in sys.argv[1:]
+# the runs whose steps failed (exit 1, results written to their last converged time)
+FAILED = {}
+WALLS = OUT / "walls.json"
+
+
+def dynamics(path, out):
+    """`lce-design dynamics path --out out` (with --reuse, kept when out has its result and
+    a wall time); its history rows and the wall time (s)."""
+    walls = json.loads(WALLS.read_text()) if WALLS.exists() else {}
+    key = str(out.relative_to(OUT))
+    if not (REUSE and key in walls and (out / "history.csv").exists()):
+        t0 = time.time()
+        done = subprocess.run([str(BIN), "dynamics", str(path), "--out", str(out)],
+                              stderr=subprocess.DEVNULL)
+        if done.returncode not in (0, 1):
+            raise SystemExit(f"{path}: lce-design dynamics exited {done.returncode}")
+        walls[key] = time.time() - t0
+        WALLS.write_text(json.dumps(walls, indent=1))
+    with open(out / "history.csv") as f:
+        rows = [{k: float(v) if v not in ("", None) else math.nan for k, v in r.items()}
+                for r in csv.DictReader(f)]
+    status = json.loads((out / "result.json").read_text())["dynamics"]
+    if status["status"] != "finished":
+        FAILED[key] = status["last_converged_time"]
+    return rows, walls[key]
+
+
+def run(design, out):
+    """Run `design` (a dict) into `out`; return its history rows and the wall time (s)."""
+    out.mkdir(parents=True, exist_ok=True)
+    path = out.parent / f"{out.name}.json"
+    path.write_text(json.dumps(design, indent=1))
+    return dynamics(path, out)
+
+
+def shipped(name):
+    out = OUT / name
+    out.mkdir(parents=True, exist_ok=True)
+    rows, wall = dynamics(DESIGNS / f"{name}.json", out)
+    shutil.copy(out / "motion.gif", PICS / f"dynamics-{name}.gif")
+    return load(name), rows, wall
+
+
+def write_csv(path, header, rows):
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(header)
+        w.writerows(rows)
+
+
+# ---- jump -------------------------------------------------------------------------------
+
+def bending_period(length):
+    omega = 4.730 ** 2 * math.sqrt(YOUNG * THICKNESS ** 2 / (12 * DENSITY)) / length ** 2
+    return 2 * math.pi / omega
+
+
+def jump_design(base, length, loading):
+    d = copy.deepcopy(base)
+    d["name"] = f"jump-L{length:g}-t{loading * 1e3:g}ms"
+    d["geometry"]["length"] = length
+    d["mesh"]["nx"] = int(round(length))
+    d["probes"] = {"tip": [length, 1.0, 0.0], "middle": [0.5 * length, 1.0, 0.0]}
+    dyn = d["dynamics"]
+    max_step = bending_period(length) / 25
+    dyn["max_step"] = max_step
+    dyn["step"] = min(loading / 40, max_step)
+    dyn["duration"] = loading + 0.035
+    dyn["light"] = {"loading": loading, "hold": 0.035, "unloading": 0.0}
+    return d
+
+
+def jump_measures(rows, tolerance):
+    gaps = [r["min_gap"] for r in rows]
+    clearance = max(gaps)
+    z0 = rows[0]["com_z"]
+    rise = max(r["com_z"] - z0 for r in rows)
+    lifted = next((r["time"] for r in rows if r["min_gap"] > tolerance), None)
+    return clearance, rise, lifted
+
+
+# ---- crawl ------------------------------------------------------------------------------
+
+def crawl_design(base, front, rest, strength=1.0, cycles=1):
+    d = copy.deepcopy(base)
+    d["name"] = f"crawl-{front:g}-{rest:g}-s{strength:g}"
+    d["actuation"]["strain_parallel"] *= strength
+    d["actuation"]["strain_perpendicular"] *= strength
+    dyn = d["dynamics"]
+    dyn["floor"]["friction"] = rest
+    dyn["floor"]["friction_sets"] = [{"set": "x_max", "friction": front}]
+    dyn["light"]["cycles"] = cycles
+    dyn["duration"] = cycles * dyn["light"]["period"]
+    return d
+
+
+def failed_run(name, strength):
+    key = "sweeps/" + (name if strength == 1.0 else "crawl-weak")
+    return key in FAILED
+
+
+def at(rows, t):
+    return min(rows, key=lambda r: abs(r["time"] - t))
+
+
+# ---- roll -------------------------------------------------------------------------------
+
+def roll_design(base, sector, intensity, duration):
+    d = copy.deepcopy(base)
+    d["name"] = f"roll-{sector:g}deg-i{intensity:g}"
+    dyn = d["dynamics"]
+    dyn["duration"] = duration
+    dyn["light"]["hold"] = duration - dyn["light"]["loading"]
+    dyn["light"]["sector_deg"] = sector
+    dyn["light"]["intensity"] = intensity
+    return d
+
+
+def main():
+    subprocess.run(["cargo", "build", "--release", "-p", "lce-design"], cwd=ROOT, check=True)
+    PICS.mkdir(parents=True, exist_ok=True)
+    SWEEPS.mkdir(parents=True, exist_ok=True)
+    walls = {}
+
+    # jump
+    jbase, jrows, walls["jump.json"] = shipped("jump")
+    tol = jbase["dynamics"]["floor"]["gap_tolerance"]
+    loadings = [0.002, 0.005, 0.01, 0.02, 0.05]
+    jl = []
+    for t in loadings:
+        rows, w = run(jump_design(jbase, 10.0, t), SWEEPS / f"jump-t{t * 1e3:g}")
+        walls[f"jump, loading {t * 1e3:g} ms"] = w
+        jl.append((t, rows) + jump_measures(rows, tol))
+    lengths = [5.0, 10.0, 20.0]
+    jL = []
+    for L in lengths:
+        rows, w = run(jump_design(jbase, L, 0.005), SWEEPS / f"jump-L{L:g}")
+        walls[f"jump, length {L:g} mm"] = w
+        jL.append((L, rows) + jump_measures(rows, tol))
+    write_csv(PICS / "dynamics-jump.csv",
+              ["length_mm", "loading_ms", "height_mm", "com_rise_mm", "left_floor_at_ms"],
+              [[10, t * 1e3, c, r, "" if l is None else l * 1e3] for t, _, c, r, l in jl]
+              + [[L, 5, c, r, "" if l is None else l * 1e3] for L, _, c, r, l in jL])
+    fig, ax = plt.subplots(1, 3, figsize=(15, 4))
+    for t, rows, *_ in jl:
+        ax[0].plot([r["time"] * 1e3 for r in rows], [r["min_gap"] for r in rows],
+                   label=f"loading {t * 1e3:g} ms")
+    ax[0].set(xlabel="t (ms)", ylabel="lowest point above the floor (mm)",
+              title="10 mm strip")
+    ax[0].legend()
+    ax[1].semilogx([t * 1e3 for t, *_ in jl], [max(c, 0) for _, _, c, _, _ in jl], "o-",
+                   label="height of the lowest point")
+    ax[1].semilogx([t * 1e3 for t, *_ in jl], [r for _, _, _, r, _ in jl], "s--",
+                   label="rise of the centre of mass")
+    ax[1].set_xticks([t * 1e3 for t in loadings])
+    ax[1].xaxis.set_major_formatter(ScalarFormatter())
+    ax[1].xaxis.set_minor_formatter(NullFormatter())
+    ax[1].set(xlabel="loading time (ms)", ylabel="mm", title="jump against loading time (L = 10 mm)")
+    ax[1].legend()
+    ax[2].plot(lengths, [max(c, 0) for _, _, c, _, _ in jL], "o-", label="height of the lowest point")
+    ax[2].plot(lengths, [r for _, _, _, r, _ in jL], "s--", label="rise of the centre of mass")
+    ax[2].set(xlabel="strip length (mm)", ylabel="mm", title="jump against length (loading 5 ms)")
+    ax[2].legend()
+    fig.tight_layout()
+    fig.savefig(PICS / "dynamics-jump.png", dpi=90)
+    plt.close(fig)
+
+    # crawl
+    cbase, crows, walls["crawl.json"] = shipped("crawl")
+    period = cbase["dynamics"]["light"]["period"]
+    ncyc = cbase["dynamics"]["light"]["cycles"]
+    ship_steps = [at(crows, k * period)["com_x"] for k in range(ncyc + 1)]
+    pairs = [(0.0, 0.0), (0.1, 0.1), (0.2, 0.1), (0.4, 0.1), (0.8, 0.1), (0.1, 0.4)]
+    cr = []
+    for front, rest in pairs:
+        rows, w = run(crawl_design(cbase, front, rest), SWEEPS / f"crawl-{front:g}-{rest:g}")
+        walls[f"crawl, mu {front:g} / {rest:g}"] = w
+        cr.append((front, rest, 1.0, rows))
+    rows, w = run(crawl_design(cbase, 0.4, 0.1, strength=0.1), SWEEPS / "crawl-weak")
+    walls["crawl, mu 0.4 / 0.1, a tenth of the strain"] = w
+    cr.append((0.4, 0.1, 0.1, rows))
+    cnum = [(f, r, s, rows[-1]["com_x"] - rows[0]["com_x"], rows[-1]["frictional_work"])
+            for f, r, s, rows in cr if not failed_run(f"crawl-{f:g}-{r:g}", s)]
+    write_csv(PICS / "dynamics-crawl.csv",
+              ["mu_front", "mu_rest", "strain_factor", "net_per_cycle_mm", "frictional_work_Nmm"],
+              cnum)
+    fig, ax = plt.subplots(1, 3, figsize=(15, 4))
+    ax[0].plot([r["time"] * 1e3 for r in crows], [r["com_x"] - crows[0]["com_x"] for r in crows])
+    ax[0].set(xlabel="t (ms)", ylabel="centre of mass x (mm)",
+              title=f"crawl.json: {ncyc} cycles, mu 0.4 front / 0.1 rest")
+    for f, r, s, rows in cr:
+        ax[1].plot([x["time"] * 1e3 for x in rows], [x["com_x"] - rows[0]["com_x"] for x in rows],
+                   label=f"mu {f:g} / {r:g}" + ("" if s == 1 else f", strain x{s:g}")
+                   + (", its step failed" if failed_run(f"crawl-{f:g}-{r:g}", s) else ""))
+    ax[1].set(xlabel="t (ms)", ylabel="centre of mass x (mm)", title="one cycle")
+    ax[1].legend(fontsize=8)
+    sweep = [c for c in cnum if c[1] == 0.1 and c[2] == 1.0]
+    ax[2].plot([c[0] for c in sweep], [c[3] for c in sweep], "o-", color="C0")
+    ax[2].set(xlabel="mu of the front foot (rest 0.1)", ylabel="net motion in a cycle (mm)",
+              title="displacement and frictional work against mu")
+    a2 = ax[2].twinx()
+    a2.plot([c[0] for c in sweep], [c[4] for c in sweep], "s--", color="C1")
+    a2.set_ylabel("frictional work in a cycle (N mm)", color="C1")
+    fig.tight_layout()
+    fig.savefig(PICS / "dynamics-crawl.png", dpi=90)
+    plt.close(fig)
+
+    # roll
+    rbase, rrows, walls["roll.json"] = shipped("roll")
+    duration = 0.2
+    sectors = [30.0, 60.0, 90.0, 120.0, 180.0]
+    rr = []
+    for th in sectors:
+        rows, w = run(roll_design(rbase, th, 1.0, duration), SWEEPS / f"roll-{th:g}")
+        walls[f"roll, sector {th:g} deg"] = w
+        rr.append((th, 1.0, rows))
+    rows, w = run(roll_design(rbase, 120.0, 0.1, duration), SWEEPS / "roll-weak")
+    walls["roll, sector 120 deg, a tenth of the light"] = w
+    rr.append((120.0, 0.1, rows))
+    rnum = [(th, i, rows[-1]["com_x"] - rows[0]["com_x"]) for th, i, rows in rr]
+    write_csv(PICS / "dynamics-roll.csv", ["sector_deg", "intensity", "distance_200ms_mm"], rnum)
+    fig, ax = plt.subplots(1, 2, figsize=(10, 4))
+    for th, i, rows in rr:
+        ax[0].plot([r["time"] * 1e3 for r in rows], [r["com_x"] for r in rows],
+                   label=f"theta {th:g} deg" + ("" if i == 1 else f", intensity {i:g}"))
+    ax[0].plot([r["time"] * 1e3 for r in rrows], [r["com_x"] for r in rrows], "k:",
+               label="roll.json (120 deg, 300 ms)")
+    ax[0].set(xlabel="t (ms)", ylabel="centre of mass x (mm), away from the light",
+              title="rolling band")
+    ax[0].legend(fontsize=8)
+    full = [c for c in rnum if c[1] == 1.0]
+    ax[1].plot([c[0] for c in full], [c[2] for c in full], "o-")
+    ax[1].set(xlabel="lit sector theta (deg)", ylabel=f"distance in {duration * 1e3:g} ms (mm)",
+              title="distance against the lit sector")
+    fig.tight_layout()
+    fig.savefig(PICS / "dynamics-roll.png", dpi=90)
+    plt.close(fig)
+
+    write_doc(jbase, jrows, jl, jL, crows, ship_steps, cnum, rrows, rnum, walls, tol, duration)
+
+
+def fmt(v, digits=3):
+    return "–" if v is None else f"{v:.{digits}g}"
+
+
+def write_doc(jbase, jrows, jl, jL, crows, ship_steps, cnum, rrows, rnum, walls, tol, duration):
+    jc, jr, jlift = jump_measures(jrows, tol)
+    slowest = jl[-1]
+    lifted = [t for t, _, c, _, l in jl if l is not None]
+    stayed = [t for t, _, c, _, l in jl if l is None]
+    threshold = (f"between {max(lifted) * 1e3:g} and {min(stayed) * 1e3:g} ms"
+                 if lifted and stayed and max(lifted) < min(stayed) else "not bracketed")
+    cdict = {(f, r, s): (n, w) for f, r, s, n, w in cnum}
+    frictionless = cdict.get((0.0, 0.0, 1.0), (math.nan, math.nan))
+    grip = cdict.get((0.4, 0.1, 1.0), (math.nan, math.nan))
+    reverse = cdict.get((0.1, 0.4, 1.0), (math.nan, math.nan))
+    symmetric = cdict.get((0.1, 0.1, 1.0), (math.nan, math.nan))
+    weak = cdict.get((0.4, 0.1, 0.1), (math.nan, math.nan))
+    per_cycle = [b - a for a, b in zip(ship_steps, ship_steps[1:])]
+    rd = {(th, i): x for th, i, x in rnum}
+    rship = rrows[-1]["com_x"] - rrows[0]["com_x"]
+    best = max((c for c in rnum if c[1] == 1.0), key=lambda c: c[2])
+    spread = best[2] - min(c[2] for c in rnum if c[1] == 1.0)
+    lines = []
+    w = lines.append
+    w("# Results: light-driven devices in motion")
+    w("")
+    w("The jumping strip, the crawling film and the rolling band of the thesis's dynamics "
+      "chapter (§2.3), as shipped designs (`designs/dynamics/jump.json`, `crawl.json`, "
+      "`roll.json`) run by `lce-design dynamics` (docs/design-files.md, \"dynamics\"). This "
+      "page is written by `python3 scripts/dynamics.py`, which runs the three designs and the "
+      "sweeps below through the binary; its numbers are in `docs/results/dynamics-*.csv`.")
+    w("")
+    w("## Physical values")
+    w("")
+    w("The thesis's Tables 2.3–2.7 are not in our copy, so the values are chosen: an LCE film "
+      "E = 1 MPa, ν = 0.3, ρ = 1000 kg/m³ (1e-9 t/mm³ in mm, N, MPa, s), 0.5 mm thick, the "
+      "light strain ε∥ = −0.1 along the director with an exponential profile 0.05 mm deep "
+      "(a tenth of the thickness), gravity 9.81 m/s², a rigid floor with penalty 10 N/mm³ and "
+      "gap tolerance 1e-7 mm, ρ∞ = 0.8. The devices:")
+    w("")
+    w("| device | size, mesh | floor | light | damping, steps |")
+    w("|---|---|---|---|---|")
+    w("| jump | 10 × 2 mm strip, 10 × 2 cells (tri) | μ = 0.5 | whole top face, ramped up over "
+      "5 ms and held | none; 1/40 of the loading time up to 1/25 of the first bending period |")
+    w("| crawl | 20 × 2 mm film, 20 × 2 cells (tri), director across it, ε⊥ = +0.05 along it "
+      "| μ = 0.4 on the front edge (x = 20 mm), 0.1 elsewhere | whole top face, 80 ms up, "
+      "10 ms held, 10 ms down, period 140 ms, 3 cycles | β_R = 0.2/255 s (10 % of critical on "
+      "the first bending mode); 0.5 ms |")
+    w("| roll | closed band R = 5 mm, 2 mm wide, 1 × 36 quad cells, strain circumferential | "
+      "μ = 0.5 | from 45° above the floor, the 120° sector facing it, self-shadowing, ramped "
+      "up over 20 ms and held; strain response time τ = 10 ms | β_R = 0.1/490 s (5 % of "
+      "critical on the n = 2 ring mode); 1 ms |")
+    w("")
+    w("## Findings")
+    w("")
+    w("| device | the thesis | these runs | reproduced |")
+    w("|---|---|---|---|")
+    w(f"| jump | a threshold loading time below which the strip leaves the floor | the 10 mm "
+      f"strip leaves the floor at loading times {', '.join(f'{t * 1e3:g}' for t in lifted) or 'none'} ms "
+      f"and stays on it at {', '.join(f'{t * 1e3:g}' for t in stayed) or 'none'} ms: the threshold "
+      f"is {threshold} | {'yes' if lifted and stayed and max(lifted) < min(stayed) else 'no'} |")
+    heights = ", ".join(f"{max(c, 0):.2f} mm at {t * 1e3:g} ms" for t, _, c, _, _ in jl)
+    w(f"| jump | the height depends on the loading time | height of the lowest point "
+      f"{heights} | see the plot |")
+    lh = ", ".join(f"{max(c, 0):.2f} mm at L = {L:g} mm" for L, _, c, _, _ in jL)
+    w(f"| jump | the height depends on the device length | at 5 ms loading: {lh} | see the "
+      f"plot |")
+    w(f"| crawl | net motion per cycle with friction asymmetry | μ 0.4 front / 0.1 rest: "
+      f"{grip[0]:+.3f} mm in one cycle (toward the front foot); reversed (0.1 / 0.4): "
+      f"{reverse[0]:+.3f} mm; symmetric 0.1 / 0.1: {symmetric[0]:+.3f} mm; crawl.json's "
+      f"3 cycles: {', '.join(f'{p:+.3f}' for p in per_cycle)} mm | "
+      f"{'yes' if grip[0] > 0 and reverse[0] < 0 else 'no'} |")
+    w(f"| crawl | no net motion on a frictionless floor | μ = 0: {frictionless[0]:+.1e} mm, "
+      f"frictional work {frictionless[1]:.1e} N mm | "
+      f"{'yes' if abs(frictionless[0]) < 1e-6 else 'no'} |")
+    w(f"| crawl | none with too little bending | a tenth of the strain: {weak[0]:+.4f} mm "
+      f"({abs(weak[0] / grip[0]) * 100:.1f} % of the full strain's) | "
+      f"{'yes' if abs(weak[0]) < 0.1 * abs(grip[0]) else 'no'} |")
+    mus = ", ".join(f"{f:g}: {n:+.3f} mm / {wk:.2e} N mm" for f, r, s, n, wk in cnum
+                    if r == 0.1 and s == 1.0)
+    w(f"| crawl | displacement and work against μ | front μ (rest 0.1): {mus} | see the plot |")
+    w(f"| roll | it rolls away from the light | roll.json: {rship:+.2f} mm along +x (the light "
+      f"travels toward +x) in 300 ms | {'yes' if rship > 0 else 'no'} |")
+    w(f"| roll | not with too little light | a tenth of the intensity: "
+      f"{rd[(120.0, 0.1)]:+.3f} mm in {duration * 1e3:g} ms against {rd[(120.0, 1.0)]:+.2f} mm "
+      f"at full light | {'yes' if abs(rd[(120.0, 0.1)]) < 0.1 * abs(rd[(120.0, 1.0)]) else 'no'} |")
+    secs = ", ".join(f"{th:g}°: {x:+.2f} mm" for th, i, x in rnum if i == 1.0)
+    w(f"| roll | the distance depends on the lit sector | in {duration * 1e3:g} ms: {secs}; "
+      f"the farthest at {best[0]:g}° | {'yes' if spread > 0.1 * best[2] else 'no'} |")
+    w("")
+    w("Heights are the largest over the steps of the smallest gap of any node to the floor "
+      "(the lowest point's height above it); a strip left the floor when that exceeds the gap "
+      f"tolerance {tol:g} mm. Motions are those of the centre of mass.")
+    w("")
+    notes = []
+    small = [(t, c) for t, _, c, _, l in jl if l is not None and c < 1e-3]
+    for t, c in small:
+        notes.append(f"At {t * 1e3:g} ms loading the strip's lowest point rises only "
+                     f"{c * 1e3:.2g} μm: a lift-off just above the gap tolerance, so the "
+                     f"threshold is close below {t * 1e3:g} ms in practice.")
+    airborne = [f"{t * 1e3:g} ms" for t, rows, *_ in jl if rows[-1]["min_gap"] > tol]
+    if airborne:
+        notes.append(f"The runs at loading {', '.join(airborne)} end with the strip still in "
+                     "the air; their heights are the highest over the run, reached before its "
+                     "end.")
+    weak_roll, full_roll = rd[(120.0, 0.1)], rd[(120.0, 1.0)]
+    if abs(weak_roll) >= 0.1 * abs(full_roll):
+        notes.append(f"Not reproduced: the band still rolls at a tenth of the light, "
+                     f"{weak_roll:.2f} mm in {duration * 1e3:g} ms "
+                     f"({abs(weak_roll / full_roll) * 100:.0f} % of the full light's "
+                     "distance), more slowly and later; these runs found no light level below "
+                     "which it stays (none below a tenth was run).")
+    if notes:
+        w("Notes:")
+        w("")
+        for n in notes:
+            w(f"- {n}")
+        w("")
+    if FAILED:
+        w("Runs whose steps failed at the smallest step allowed (`lce-design dynamics` exit 1, "
+          "results written to the last converged time), left out of the numbers above: "
+          + "; ".join(f"`{k}` at t = {v:.4g} s" for k, v in FAILED.items()) + ".")
+        w("")
+    w("## Jumping strip")
+    w("")
+    w("![jump](results/dynamics-jump.png)")
+    w("")
+    w("![jump.json](results/dynamics-jump.gif)")
+    w("")
+    w(f"jump.json: height of the lowest point {jc:.3f} mm, rise of the centre of mass "
+      f"{jr:.3f} mm, left the floor at {fmt(None if jlift is None else jlift * 1e3)} ms.")
+    w("")
+    w("## Crawling film")
+    w("")
+    w("![crawl](results/dynamics-crawl.png)")
+    w("")
+    w("![crawl.json](results/dynamics-crawl.gif)")
+    w("")
+    w("## Rolling band")
+    w("")
+    w("![roll](results/dynamics-roll.png)")
+    w("")
+    w("![roll.json](results/dynamics-roll.gif)")
+    w("")
+    w("## Wall times")
+    w("")
+    uptime = Path("/proc/loadavg").read_text().split()[:3] if Path("/proc/loadavg").exists() else []
+    w("Each run on this machine's 2 cores, shared with other builds (load average "
+      f"{' / '.join(uptime) or 'unknown'} when this page was written), so the times are "
+      "inflated; `lce-design dynamics` from start to result.json. The target is each shipped "
+      "run under 10 minutes (docs/performance.md):")
+    w("")
+    w("| run | wall time (s) |")
+    w("|---|---|")
+    for k, v in walls.items():
+        w(f"| {k} | {v:.1f} |")
+    w("")
+    DOC.write_text("\n".join(lines))
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
