@@ -17,7 +17,8 @@ with one field changed (written to out/dynamics/sweeps/):
   gap tolerance;
 - crawl: one light cycle for pairs of friction coefficients (front foot, rest) including
   mu = 0 everywhere, and the shipped pair with a tenth of the light strain;
-- roll: the lit sector theta 30-180 deg and a tenth of the light intensity, over 200 ms.
+- roll: the lit sector theta 30-180 deg and weak lights (0.1 and 0.03 of the intensity),
+  over 200 ms.
 
 Writes the plots and the GIFs to docs/results/dynamics-*.png|gif, the numbers to
 docs/results/dynamics-*.csv, and docs/results-dynamics.md with the thesis's findings beside
@@ -163,6 +164,10 @@ def at(rows, t):
 
 # ---- roll -------------------------------------------------------------------------------
 
+# the weak lights of the roll: intensity and run folder
+WEAK_LIGHTS = [(0.1, "roll-weak"), (0.03, "roll-weak-0.03")]
+
+
 def roll_design(base, sector, intensity, duration):
     d = copy.deepcopy(base)
     d["name"] = f"roll-{sector:g}deg-i{intensity:g}"
@@ -272,9 +277,10 @@ def main():
         rows, w = run(roll_design(rbase, th, 1.0, duration), SWEEPS / f"roll-{th:g}")
         walls[f"roll, sector {th:g} deg"] = w
         rr.append((th, 1.0, rows))
-    rows, w = run(roll_design(rbase, 120.0, 0.1, duration), SWEEPS / "roll-weak")
-    walls["roll, sector 120 deg, a tenth of the light"] = w
-    rr.append((120.0, 0.1, rows))
+    for i, name in WEAK_LIGHTS:
+        rows, w = run(roll_design(rbase, 120.0, i, duration), SWEEPS / name)
+        walls[f"roll, sector 120 deg, intensity {i:g}"] = w
+        rr.append((120.0, i, rows))
     rnum = [(th, i, rows[-1]["com_x"] - rows[0]["com_x"]) for th, i, rows in rr]
     write_csv(PICS / "dynamics-roll.csv", ["sector_deg", "intensity", "distance_200ms_mm"], rnum)
     fig, ax = plt.subplots(1, 2, figsize=(10, 4))
@@ -380,9 +386,14 @@ def write_doc(jbase, jrows, jl, jL, crows, ship_steps, cnum, rrows, rnum, walls,
     w(f"| crawl | displacement and work against μ | front μ (rest 0.1): {mus} | see the plot |")
     w(f"| roll | it rolls away from the light | roll.json: {rship:+.2f} mm along +x (the light "
       f"travels toward +x) in 300 ms | {'yes' if rship > 0 else 'no'} |")
-    w(f"| roll | not with too little light | a tenth of the intensity: "
-      f"{rd[(120.0, 0.1)]:+.3f} mm in {duration * 1e3:g} ms against {rd[(120.0, 1.0)]:+.2f} mm "
-      f"at full light | {'yes' if abs(rd[(120.0, 0.1)]) < 0.1 * abs(rd[(120.0, 1.0)]) else 'no'} |")
+    full_roll = rd[(120.0, 1.0)]
+    weak = ", ".join(f"{rd[(120.0, i)]:+.3f} mm at intensity {i:g}" for i, _ in WEAK_LIGHTS)
+    # staying put: under 1 % of the full light's distance
+    still = [i for i, _ in WEAK_LIGHTS if abs(rd[(120.0, i)]) < 0.01 * abs(full_roll)]
+    verdict = (f"yes, below 1 % of the distance at intensity {max(still):g}" if still else
+               "partly: the distance falls with the light, but the band rolls at every level run")
+    w(f"| roll | not with too little light | in {duration * 1e3:g} ms: {weak}, against "
+      f"{full_roll:+.2f} mm at full light | {verdict} |")
     secs = ", ".join(f"{th:g}°: {x:+.2f} mm" for th, i, x in rnum if i == 1.0)
     w(f"| roll | the distance depends on the lit sector | in {duration * 1e3:g} ms: {secs}; "
       f"the farthest at {best[0]:g}° | {'yes' if spread > 0.1 * best[2] else 'no'} |")
@@ -402,13 +413,16 @@ def write_doc(jbase, jrows, jl, jL, crows, ship_steps, cnum, rrows, rnum, walls,
         notes.append(f"The runs at loading {', '.join(airborne)} end with the strip still in "
                      "the air; their heights are the highest over the run, reached before its "
                      "end.")
-    weak_roll, full_roll = rd[(120.0, 0.1)], rd[(120.0, 1.0)]
-    if abs(weak_roll) >= 0.1 * abs(full_roll):
-        notes.append(f"Not reproduced: the band still rolls at a tenth of the light, "
-                     f"{weak_roll:.2f} mm in {duration * 1e3:g} ms "
-                     f"({abs(weak_roll / full_roll) * 100:.0f} % of the full light's "
-                     "distance), more slowly and later; these runs found no light level below "
-                     "which it stays (none below a tenth was run).")
+    for i, _ in WEAK_LIGHTS:
+        weak_roll = rd[(120.0, i)]
+        if abs(weak_roll) >= 0.01 * abs(full_roll):
+            notes.append(f"Not reproduced at intensity {i:g}: the band still rolls, "
+                         f"{weak_roll:.2f} mm in {duration * 1e3:g} ms "
+                         f"({abs(weak_roll / full_roll) * 100:.0f} % of the full light's "
+                         "distance), more slowly and later.")
+    if not still:
+        notes.append("These runs found no light level below which the band stays; a "
+                     "threshold, if the reduced band has one, lies below the weakest light run.")
     if notes:
         w("Notes:")
         w("")
