@@ -7,8 +7,10 @@
 //! - `stepping`: load stepping from the initial state;
 //! - `secant`: the secant-accelerated chord steps;
 //! - `predictor`: the second-order predictor of warm starts and its memory;
-//! - `line_search`: the line search on the directional residual.
+//! - `line_search`: the line search on the directional residual;
+//! - `arc_length`: path following through limit points by the cylindrical arc length.
 
+mod arc_length;
 mod iteration;
 mod line_search;
 mod predictor;
@@ -17,6 +19,9 @@ mod stepping;
 
 use std::time::Duration;
 
+pub use arc_length::{
+    constraint_root, load_vector, next_length, predictor_sign, ArcLengthSettings, ArcStep, PathTrace,
+};
 pub use iteration::{FirstStep, IterationPlan, Iterations};
 pub use predictor::{PredictorCheck, PredictorMemory};
 pub use stepping::IncrementStart;
