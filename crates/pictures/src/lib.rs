@@ -50,7 +50,7 @@ pub use pattern::{
     PatternScale, MAX_PATTERN_PIXELS, REPORT_MAX_HEIGHT_MM, REPORT_WIDTH_MM,
 };
 pub use print::{grey_cells, max_dpi, print_mask, print_report, PrintError, Printed};
-pub use sheet::{view_polygons, PlanView};
+pub use sheet::{closed_band, view_polygons, Band, PlanView};
 pub use style::colour_map;
 pub use sweep::{sweep_png, SweepPanel};
 pub use temperature::temperature_png;

@@ -83,3 +83,50 @@ fn the_mean_normal_view_is_the_plan_of_a_flat_mesh_and_the_true_shape_of_a_tilte
     let (_, p) = plan_polygons(&tilted);
     assert!((p[3] - p[1] - 1.0).abs() < 1e-12);
 }
+
+/// Twice the signed area of a polygon.
+fn area2(p: &[[f64; 2]]) -> f64 {
+    let n = p.len();
+    (0..n)
+        .map(|i| p[i][0] * p[(i + 1) % n][1] - p[(i + 1) % n][0] * p[i][1])
+        .sum()
+}
+
+#[test]
+fn a_closed_gmsh_band_is_unrolled_about_its_fitted_axis() {
+    // designs/meshes/cylinder-band.geo: radius 5 about the z axis, z from 0 to 2, outward
+    // normals; its cell normals cancel, so the mean-normal view finds the band
+    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../../designs/meshes/cylinder-band.msh");
+    let mesh = lce_gmsh::read_msh(file).unwrap().mesh;
+    let band = lce_pictures::closed_band(&mesh).expect("a band");
+    let (r, h) = (5.0, 2.0);
+    // the axis is that of the facets' normals, which the warp of the quads tilts by 2e-6
+    // rad here: the circle fitted to the nodes projected along it is short by 2e-9, the
+    // heights of an edge vary by R × 2e-6, the seam moves by as much
+    assert!((band.radius - r).abs() < 1e-8 * r, "radius {}", band.radius);
+    assert!(band.axis[2] > 1.0 - 1e-8, "axis {:?}", band.axis);
+    assert!(band.centre[0].abs() < 1e-4 * r && band.centre[1].abs() < 1e-4 * r);
+    assert!(band.e1[0] > 1.0 - 1e-8, "θ = 0 on the x axis");
+    let (polys, b) = view_polygons(&mesh, PlanView::MeanNormal);
+    // the structured cylinder's view of the same nodes: the two unrollings agree
+    let (_, c) = view_polygons(&mesh, PlanView::UnrolledCylinder { radius: band.radius });
+    assert!(b.iter().zip(c).all(|(x, y)| (x - y).abs() < 1e-4 * r), "{b:?} {c:?}");
+    // 2πR wide and h high (the nodes of the seam lie at θ = 0, so no cell sticks out)
+    assert!((b[2] - b[0] - 2.0 * PI * r).abs() < 1e-6 * r, "{b:?}");
+    assert!((b[3] - b[1] - h).abs() < 1e-4 * r, "{b:?}");
+    // not degenerate: every cell keeps an area, seen from outside (counter-clockwise, as
+    // the outward normals), and the cells tile the unrolled band 2πR × h without gaps or
+    // overlaps, up to the tilt of the axis
+    assert!(polys.iter().all(|p| area2(p) > 0.0));
+    let area = 0.5 * polys.iter().map(|p| area2(p)).sum::<f64>();
+    assert!((area / (2.0 * PI * r * h) - 1.0).abs() < 1e-6, "area {area}");
+    // the band seen from inside (its normals reversed) is the mirror image
+    let mut inward = mesh.clone();
+    for c in &mut inward.cells {
+        c.reverse();
+    }
+    let inside = lce_pictures::closed_band(&inward).expect("a band");
+    assert!((inside.e2[1] + 1.0).abs() < 1e-12, "{:?}", inside.e2);
+    // a flat mesh is no band
+    assert!(lce_pictures::closed_band(&Mesh::rectangle(6.0, 2.0, 6, 2, CellKind::Tri)).is_none());
+}

@@ -1,9 +1,13 @@
 //! How a shell's cells are laid flat for the pattern pictures and masks
 //! (docs/design-files.md, "Output (`render`)"): the reference x–y plane for the flat shells,
 //! the cylinder unrolled, the hemisphere in its azimuthal equidistant map, and any other
-//! shell seen along its mean normal. Each view looks at the shell from the side its normals
+//! shell seen along its mean normal, or unrolled if it is a closed band (`band`). Each view looks at the shell from the side its normals
 //! point to (the lit face), so that a flat shell in z = 0 with normals along +z gives the
 //! x–y plane itself.
+
+mod band;
+
+pub use band::{closed_band, Band};
 
 use lce_fem::mesh::Mesh;
 
@@ -25,7 +29,8 @@ pub enum PlanView {
     Azimuthal { radius: f64 },
     /// The projection on the plane normal to the cells' area-weighted mean normal n, with
     /// the in-plane axes e1 = the global x (or y, if x is along n) projected on the plane
-    /// and e2 = n × e1; +z when the normals cancel (a closed shell).
+    /// and e2 = n × e1; a closed band ([`closed_band`]) is unrolled about its fitted axis as
+    /// `UnrolledCylinder` is, and another shell whose normals cancel is projected along +z.
     MeanNormal,
 }
 
@@ -34,39 +39,49 @@ pub enum PlanView {
 pub fn view_polygons(mesh: &Mesh, view: PlanView) -> (Vec<Vec<[f64; 2]>>, [f64; 4]) {
     let polygons: Vec<Vec<[f64; 2]>> = match view {
         PlanView::Plan => return plan_polygons(mesh),
-        PlanView::UnrolledCylinder { radius } => mesh
-            .cells
-            .iter()
-            .map(|cell| {
-                // the cell's angle decides on which side of the seam it is drawn
-                let c = centroid(mesh, cell);
-                let tc = angle_from_x(c[1], c[0]);
-                cell.iter()
-                    .map(|&n| {
-                        let p = mesh.nodes[n];
-                        let mut t = angle_from_x(p[1], p[0]);
-                        if t - tc > std::f64::consts::PI {
-                            t -= std::f64::consts::TAU;
-                        } else if tc - t > std::f64::consts::PI {
-                            t += std::f64::consts::TAU;
-                        }
-                        [radius * t, p[2]]
-                    })
-                    .collect()
-            })
-            .collect(),
+        PlanView::UnrolledCylinder { radius } => {
+            unrolled(mesh, radius, |p| (angle_from_x(p[1], p[0]), p[2]))
+        }
         PlanView::Azimuthal { radius } => cells_mapped(mesh, |p| {
             let psi = p[0].hypot(p[1]).atan2(p[2]);
             let phi = p[1].atan2(p[0]);
             [radius * psi * phi.cos(), radius * psi * phi.sin()]
         }),
-        PlanView::MeanNormal => {
-            let (e1, e2) = mean_normal_axes(mesh);
-            cells_mapped(mesh, |p| [dot(p, e1), dot(p, e2)])
-        }
+        PlanView::MeanNormal => match (closed_band(mesh), mean_normal_axes(mesh)) {
+            (Some(band), _) => unrolled(mesh, band.radius, |p| band.angle_and_height(p)),
+            (None, Some((e1, e2))) => cells_mapped(mesh, |p| [dot(p, e1), dot(p, e2)]),
+            (None, None) => cells_mapped(mesh, |p| [p[0], p[1]]),
+        },
     };
     let (lo, hi) = bounding_box(polygons.iter().flatten().copied());
     (polygons, [lo[0], lo[1], hi[0], hi[1]])
+}
+
+/// The cells of a band of radius R unrolled: a node at angle θ ∈ [0, 2π) and height h
+/// (`coordinates`) drawn at (R θ, h); the angle of a cell's centroid decides on which side of
+/// the seam θ = 0 the cell is drawn, so that no cell is drawn across it.
+fn unrolled(
+    mesh: &Mesh,
+    radius: f64,
+    coordinates: impl Fn([f64; 3]) -> (f64, f64),
+) -> Vec<Vec<[f64; 2]>> {
+    mesh.cells
+        .iter()
+        .map(|cell| {
+            let (tc, _) = coordinates(centroid(mesh, cell));
+            cell.iter()
+                .map(|&n| {
+                    let (mut t, h) = coordinates(mesh.nodes[n]);
+                    if t - tc > std::f64::consts::PI {
+                        t -= std::f64::consts::TAU;
+                    } else if tc - t > std::f64::consts::PI {
+                        t += std::f64::consts::TAU;
+                    }
+                    [radius * t, h]
+                })
+                .collect()
+        })
+        .collect()
 }
 
 fn cells_mapped(mesh: &Mesh, f: impl Fn([f64; 3]) -> [f64; 2]) -> Vec<Vec<[f64; 2]>> {
@@ -114,9 +129,9 @@ fn unit(a: [f64; 3]) -> Option<[f64; 3]> {
 }
 
 /// The in-plane axes (e1, e2) of [`PlanView::MeanNormal`]: n = Σ_cells ½ Σ_i p_i × p_{i+1}
-/// (each cell's area vector, the sum over its polygon's edges), normalised; +z when it is
-/// below 10⁻⁹ of the summed cell areas.
-fn mean_normal_axes(mesh: &Mesh) -> ([f64; 3], [f64; 3]) {
+/// (each cell's area vector, the sum over its polygon's edges), normalised; None when it is
+/// below 10⁻⁹ of the summed cell areas (the normals cancel).
+fn mean_normal_axes(mesh: &Mesh) -> Option<([f64; 3], [f64; 3])> {
     let mut sum = [0.0; 3];
     let mut total = 0.0;
     for cell in &mesh.cells {
@@ -134,7 +149,7 @@ fn mean_normal_axes(mesh: &Mesh) -> ([f64; 3], [f64; 3]) {
     }
     let n = match unit(sum) {
         Some(n) if dot(sum, sum).sqrt() > 1e-9 * total => n,
-        _ => [0.0, 0.0, 1.0],
+        _ => return None,
     };
     let in_plane = |g: [f64; 3]| {
         let s = dot(g, n);
@@ -144,5 +159,5 @@ fn mean_normal_axes(mesh: &Mesh) -> ([f64; 3], [f64; 3]) {
         Some(e) if dot(n, [1.0, 0.0, 0.0]).abs() < 0.999 => e,
         _ => in_plane([0.0, 1.0, 0.0]).unwrap_or([1.0, 0.0, 0.0]),
     };
-    (e1, cross(n, e1))
+    Some((e1, cross(n, e1)))
 }
