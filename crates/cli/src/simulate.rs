@@ -6,7 +6,9 @@ use std::time::Instant;
 
 use anyhow::Context;
 use lce_designfile::{self as design, build};
-use lce_fem::solver::{SolveStatus, Start, StepLog};
+use lce_fem::model::ShellState;
+use lce_fem::nonlinear::NonlinearProblem;
+use lce_fem::solver::{ArcStep, SolveStatus, Start, StepLog};
 use lce_output::result::{ShapeResult, Timing};
 
 use crate::error::CommandError;
@@ -44,9 +46,26 @@ pub fn run(path: &Path, pattern: Option<&Path>, out: Option<PathBuf>) -> Result<
     );
     let mut solver = build::newton(&d, model).map_err(invalid)?;
     let t_fem = Instant::now();
-    let eq = solver
-        .solve(model, &level, Start::Cold, &mut print_step)
-        .map_err(invalid)?;
+    let eq = match build::arc_length_settings(&d) {
+        // the path from the flat state to full load by the arc length (docs/theory.md §6)
+        Some(arc) => {
+            let mut problem = solver.shell.problem(model, &level).map_err(invalid)?;
+            let trace = solver
+                .newton
+                .follow_path(&mut problem, &arc, &[1.0], &mut print_arc_step)
+                .map_err(invalid)?;
+            for limit in &trace.limit_points {
+                eprintln!("  limit point passed at load factor {limit:.6}");
+            }
+            let eq = trace.into_equilibrium();
+            // the element energies of the state reported
+            problem.evaluate(&eq.state, eq.load_factor, false);
+            eq
+        }
+        None => solver
+            .solve(model, &level, Start::Cold, &mut print_step)
+            .map_err(invalid)?,
+    };
     let fem_s = t_fem.elapsed().as_secs_f64();
     if eq.coarse_iterations > 0 {
         eprintln!(
@@ -81,6 +100,14 @@ pub fn print_step(s: &StepLog) {
         },
         s.residuals.len(),
         s.residuals.last().copied().unwrap_or(0.0)
+    )
+}
+
+/// The line of one arc-length step of the solve.
+fn print_arc_step(s: &ArcStep, _: &ShellState) {
+    eprintln!(
+        "  arc length {:.4e}: load {:.4} after {} iterations",
+        s.length, s.load_factor, s.iterations
     )
 }
 

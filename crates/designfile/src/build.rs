@@ -263,6 +263,26 @@ pub fn newton_settings(d: &Design) -> lce_fem::solver::NewtonSettings {
     }
 }
 
+/// The arc-length settings of a design's `solver.path_following`, None without it (load
+/// stepping).
+pub fn arc_length_settings(d: &Design) -> Option<lce_fem::solver::ArcLengthSettings> {
+    match d.solver.path_following.as_ref()? {
+        crate::schema::PathFollowing::ArcLength {
+            initial_increment,
+            max_steps,
+            desired_iterations,
+            max_length,
+            min_length,
+        } => Some(lce_fem::solver::ArcLengthSettings {
+            initial_increment: *initial_increment,
+            max_steps: *max_steps,
+            desired_iterations: *desired_iterations,
+            max_length: *max_length,
+            min_length: *min_length,
+        }),
+    }
+}
+
 /// The coarse levels of a design's cold solves (docs/theory.md §6), finest first: the same
 /// design on meshes with half the cells in each direction, as long as both cell counts are
 /// even and the halved ones at least 4. No levels (no coarse start) for a geometry other

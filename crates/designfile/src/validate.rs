@@ -2,6 +2,7 @@
 //! Messages name the file, the dotted field path and the allowed range.
 
 mod optimisation;
+mod path_following;
 mod shells;
 mod supports;
 
@@ -486,7 +487,7 @@ fn validate_rest(c: &Checker, d: &Design, h_e: f64) -> Check {
         );
     }
     c.fraction("solver.secant_window", s.secant_window, true)?;
-    Ok(())
+    path_following::path_following(c, s)
 }
 
 impl Design {

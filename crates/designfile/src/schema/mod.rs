@@ -26,7 +26,9 @@ use std::path::PathBuf;
 pub use crate::normal::{Axis, Normal};
 
 mod optimisation;
+mod path_following;
 pub use optimisation::*;
+pub use path_following::PathFollowing;
 
 /// A point or vector in the design's units.
 pub type Vec3 = [f64; 3];
@@ -517,6 +519,9 @@ pub struct Solver {
     /// Start cold solves from the equilibrium on a mesh with half the cells in each
     /// direction (docs/theory.md §6), where the mesh halves (default true).
     pub coarse_start: bool,
+    /// The path following of `simulate` (docs/design-files.md): absent, load stepping.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub path_following: Option<PathFollowing>,
 }
 
 impl Default for Solver {
@@ -530,6 +535,7 @@ impl Default for Solver {
             secant_steps: 6,
             secant_window: 1e-4,
             coarse_start: true,
+            path_following: None,
         }
     }
 }
