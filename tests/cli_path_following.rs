@@ -4,10 +4,11 @@
 //!   curling strip of `designs/strip-arc.json`, refuses bad settings (exit 2 naming the
 //!   field) and exits 1 with the last converged load factor when the trace runs out of steps;
 //! - the pinched cylinder on rigid diaphragms of Sze, Liu & Lo (2004, Finite Elem. Anal.
-//!   Des. 40:1551–1569, §3.6) followed into its snap: before the snap the trace gives the
-//!   load-controlled equilibria, whose comparison with the S4R table (S4R 48×48 on an eighth,
-//!   as transcribed in MBDyn's tests/plates/sze2004/sze36/sze36_ref.dat; the source of
-//!   tests/cli_curved_benchmarks.rs) it repeats, and it finds the limit point of the snap.
+//!   Des. 40:1551–1569, §3.6) followed through its snap to 0.3 Pmax: before the snap the
+//!   trace gives the load-controlled equilibria, whose comparison with the S4R table (S4R
+//!   48×48 on an eighth, as transcribed in MBDyn's tests/plates/sze2004/sze36/sze36_ref.dat;
+//!   the source of tests/cli_curved_benchmarks.rs) it repeats, it finds the limit point of
+//!   the snap, and it is compared with the table past it.
 
 mod common;
 use common::{distance, probe_position, result, run, run_ok, s, shipped, Design, Scratch};
@@ -122,11 +123,19 @@ const PINCHED: [[f64; 3]; 5] = [
     [0.15, 36.208, -2.154],
 ];
 
+/// The same table's levels past the snap, to 0.3 Pmax.
+const PINCHED_PAST: [[f64; 3]; 4] = [
+    [0.175, 51.499, 6.792],
+    [0.20, 56.373, 10.448],
+    [0.25, 61.877, 14.905],
+    [0.30, 65.498, 17.979],
+];
+
 /// The shipped design carries 0.15 Pmax.
 const DESIGN_LEVEL: f64 = 0.15;
 
 #[test]
-fn pinched_cylinder_by_arc_length_repeats_load_control_and_finds_the_snap() {
+fn pinched_cylinder_by_arc_length_repeats_load_control_and_passes_the_snap() {
     let design = load_design(&shipped("benchmarks/curved/pinched-cylinder.json")).unwrap();
     let built = build(&design).unwrap();
     let mut model = built.model;
@@ -144,14 +153,13 @@ fn pinched_cylinder_by_arc_length_repeats_load_control_and_finds_the_snap() {
     let mesh = &model.mesh;
     let probes = |u: &ShellState| [-u.displacement(mesh, a)[1], u.displacement(mesh, b)[0]];
 
-    // the path through the table's levels before the snap and on to 0.175 Pmax, past it
+    // the path through the table's levels before the snap and past it to 0.3 Pmax
     let arc = ArcLengthSettings {
         initial_increment: 0.0125,
-        max_steps: 60,
+        max_steps: 120,
         ..Default::default()
     };
-    let mut levels: Vec<f64> = PINCHED.iter().map(|r| r[0]).collect();
-    levels.push(0.175);
+    let levels: Vec<f64> = PINCHED.iter().chain(&PINCHED_PAST).map(|r| r[0]).collect();
     let mut path = Vec::new();
     let mut problem = solver.shell.problem(&model, &dark).unwrap();
     let traced = solver
@@ -221,6 +229,31 @@ fn pinched_cylinder_by_arc_length_repeats_load_control_and_finds_the_snap() {
         }
     }
     assert!(worst < 0.02, "largest error {worst}");
+
+    // past the snap, at the first upward crossing of each level: −w_A within 3 %, u_B
+    // within 13 % (on 48 × 48 the path has no limit point and u_B is 5–19 % above S4R's:
+    // docs/theory.md §7)
+    let (mut worst_w, mut worst_u) = (0.0f64, 0.0f64);
+    for (row, eq) in PINCHED_PAST.iter().zip(&traced.levels[PINCHED.len()..]) {
+        let ours = probes(&eq.state);
+        let errors = [ours[0] / row[1] - 1.0, ours[1] / row[2] - 1.0];
+        eprintln!(
+            "P/Pmax {:.3}: -w_A {:.4} (S4R {:.3}, {:+.2} %), u_B {:.4} (S4R {:.3}, {:+.2} %)",
+            row[0],
+            ours[0],
+            row[1],
+            100.0 * errors[0],
+            ours[1],
+            row[2],
+            100.0 * errors[1]
+        );
+        worst_w = worst_w.max(errors[0].abs());
+        worst_u = worst_u.max(errors[1].abs());
+    }
+    assert!(
+        worst_w < 0.03 && worst_u < 0.13,
+        "largest errors {worst_w}, {worst_u}"
+    );
 
     // the snap: the first limit point lies between 0.15 and 0.175 Pmax, as the table's
     let first = traced.limit_points[0];
