@@ -135,9 +135,12 @@ fn traced<L: SparseSolver>(linear: L, full: bool) {
     };
     let mut path = Vec::new();
     let trace = newton
-        .follow_path(&mut SpringTruss::new(full), &arc, &levels, &mut |step, u| {
-            path.push((step.load_factor, *u))
-        })
+        .follow_path(
+            &mut SpringTruss::new(full),
+            &arc,
+            &levels,
+            &mut |step, u| path.push((step.load_factor, *u)),
+        )
         .unwrap();
     assert_eq!(trace.status, SolveStatus::Converged, "{:?}", trace.status);
     assert_eq!(trace.levels.len(), 3);
@@ -151,23 +154,35 @@ fn traced<L: SparseSolver>(linear: L, full: bool) {
         let v = w + level / K;
         assert_eq!(eq.load_factor, level);
         let [ev, ew] = eq.state;
-        assert!((ew - w).abs() < 1e-10 && (ev - v).abs() < 1e-10, "λ {level}: {ev} {ew}, exact {v} {w}");
+        assert!(
+            (ew - w).abs() < 1e-10 && (ev - v).abs() < 1e-10,
+            "λ {level}: {ev} {ew}, exact {v} {w}"
+        );
     }
     // every point of the path is an equilibrium: λ = g(w) = k(v − w), never above the limit
     for &(lambda, [v, w]) in &path {
         assert!((lambda - g(w)).abs() < 1e-9 && (lambda - K * (v - w)).abs() < 1e-9);
     }
     let top = path.iter().fold(f64::MIN, |m, p| m.max(p.0));
-    let below_limit: Vec<f64> = path.iter().filter(|p| p.1[1] < w_min).map(|p| p.0).collect();
+    let below_limit: Vec<f64> = path
+        .iter()
+        .filter(|p| p.1[1] < w_min)
+        .map(|p| p.0)
+        .collect();
     let highest_before = below_limit.iter().fold(f64::MIN, |m, l| m.max(*l));
-    assert!(highest_before <= limit + 1e-12 && highest_before > 0.99 * limit, "{highest_before} of {limit}");
+    assert!(
+        highest_before <= limit + 1e-12 && highest_before > 0.99 * limit,
+        "{highest_before} of {limit}"
+    );
     assert!(top >= 5.0);
     // two limit points: the maximum g(w*) and the minimum −g(w*) (g(2h − w) = −g(w))
     assert_eq!(trace.limit_points.len(), 2, "{:?}", trace.limit_points);
     assert!((trace.limit_points[0] - limit).abs() < 0.01 * limit);
     assert!((trace.limit_points[1] + limit).abs() < 0.01 * limit);
     // the apex went on while the load point came back: the snap-back was followed
-    let back = path.windows(2).any(|p| p[1].1[0] < p[0].1[0] && p[1].1[1] > p[0].1[1]);
+    let back = path
+        .windows(2)
+        .any(|p| p[1].1[0] < p[0].1[0] && p[1].1[1] > p[0].1[1]);
     assert!(back, "no snap-back on the path");
 }
 
@@ -184,7 +199,10 @@ fn the_constraint_root_keeps_the_arc_length() {
     let du_r = [0.01, -0.02];
     let du_t = [1.0, 2.0];
     let dl = constraint_root(&increment, &du_r, &du_t, 0.5).unwrap();
-    let x = [increment[0] + du_r[0] + dl * du_t[0], increment[1] + du_r[1] + dl * du_t[1]];
+    let x = [
+        increment[0] + du_r[0] + dl * du_t[0],
+        increment[1] + du_r[1] + dl * du_t[1],
+    ];
     assert!(((x[0] * x[0] + x[1] * x[1]).sqrt() - 0.5).abs() < 1e-15);
     assert!(x[0] * increment[0] + x[1] * increment[1] > 0.0);
     // no real root: the circle of radius Δl misses the line

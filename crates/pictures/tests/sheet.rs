@@ -96,7 +96,10 @@ fn area2(p: &[[f64; 2]]) -> f64 {
 fn a_closed_gmsh_band_is_unrolled_about_its_fitted_axis() {
     // designs/meshes/cylinder-band.geo: radius 5 about the z axis, z from 0 to 2, outward
     // normals; its cell normals cancel, so the mean-normal view finds the band
-    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../../designs/meshes/cylinder-band.msh");
+    let file = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../designs/meshes/cylinder-band.msh"
+    );
     let mesh = lce_gmsh::read_msh(file).unwrap().mesh;
     let band = lce_pictures::closed_band(&mesh).expect("a band");
     let (r, h) = (5.0, 2.0);
@@ -109,8 +112,16 @@ fn a_closed_gmsh_band_is_unrolled_about_its_fitted_axis() {
     assert!(band.e1[0] > 1.0 - 1e-8, "θ = 0 on the x axis");
     let (polys, b) = view_polygons(&mesh, PlanView::MeanNormal);
     // the structured cylinder's view of the same nodes: the two unrollings agree
-    let (_, c) = view_polygons(&mesh, PlanView::UnrolledCylinder { radius: band.radius });
-    assert!(b.iter().zip(c).all(|(x, y)| (x - y).abs() < 1e-4 * r), "{b:?} {c:?}");
+    let (_, c) = view_polygons(
+        &mesh,
+        PlanView::UnrolledCylinder {
+            radius: band.radius,
+        },
+    );
+    assert!(
+        b.iter().zip(c).all(|(x, y)| (x - y).abs() < 1e-4 * r),
+        "{b:?} {c:?}"
+    );
     // 2πR wide and h high (the nodes of the seam lie at θ = 0, so no cell sticks out)
     assert!((b[2] - b[0] - 2.0 * PI * r).abs() < 1e-6 * r, "{b:?}");
     assert!((b[3] - b[1] - h).abs() < 1e-4 * r, "{b:?}");
@@ -119,7 +130,10 @@ fn a_closed_gmsh_band_is_unrolled_about_its_fitted_axis() {
     // overlaps, up to the tilt of the axis
     assert!(polys.iter().all(|p| area2(p) > 0.0));
     let area = 0.5 * polys.iter().map(|p| area2(p)).sum::<f64>();
-    assert!((area / (2.0 * PI * r * h) - 1.0).abs() < 1e-6, "area {area}");
+    assert!(
+        (area / (2.0 * PI * r * h) - 1.0).abs() < 1e-6,
+        "area {area}"
+    );
     // the band seen from inside (its normals reversed) is the mirror image
     let mut inward = mesh.clone();
     for c in &mut inward.cells {

@@ -145,16 +145,14 @@ pub fn constraint_root(increment: &[f64], du_r: &[f64], du_t: &[f64], length: f6
     let b = 2.0 * dot(du_t, &base);
     let c = dot(&base, &base) - length * length;
     let disc = b * b - 4.0 * a * c;
-    if !(a > 0.0) || !disc.is_finite() || disc < 0.0 {
+    if a.is_nan() || a <= 0.0 || !disc.is_finite() || disc < 0.0 {
         return None;
     }
     let sq = disc.sqrt();
     // the root of the larger magnitude without cancellation, the other from the product c/a
     let q = -0.5 * (b + b.signum() * sq);
     let roots = if q == 0.0 { [0.0, 0.0] } else { [q / a, c / q] };
-    let alignment = |dl: f64| {
-        dot(increment, &base) + dl * dot(increment, du_t)
-    };
+    let alignment = |dl: f64| dot(increment, &base) + dl * dot(increment, du_t);
     let best = if alignment(roots[0]) >= alignment(roots[1]) {
         roots[0]
     } else {
@@ -178,7 +176,9 @@ pub fn predictor_sign(previous: Option<&[f64]>, du_t: &[f64]) -> f64 {
 /// Δl √(desired / iterations), the factor within [½, 2], the length within
 /// [min, max] (docs/theory.md §6).
 pub fn next_length(length: f64, iterations: usize, desired: usize, min: f64, max: f64) -> f64 {
-    let factor = (desired as f64 / iterations.max(1) as f64).sqrt().clamp(0.5, 2.0);
+    let factor = (desired as f64 / iterations.max(1) as f64)
+        .sqrt()
+        .clamp(0.5, 2.0);
     (length * factor).clamp(min, max)
 }
 
@@ -320,7 +320,7 @@ impl<L: SparseSolver> Newton<L> {
         };
         let t_norm = norm(&du_t);
         let length = length.unwrap_or(settings.initial_increment * t_norm);
-        if !(t_norm > 0.0) || !length.is_finite() {
+        if t_norm.is_nan() || t_norm <= 0.0 || !length.is_finite() {
             return Ok(StepOutcome::Rejected(0.0));
         }
         let sign = predictor_sign(point.increment.as_deref(), &du_t);

@@ -20,7 +20,8 @@ mod stepping;
 use std::time::Duration;
 
 pub use arc_length::{
-    constraint_root, load_vector, next_length, predictor_sign, ArcLengthSettings, ArcStep, PathTrace,
+    constraint_root, load_vector, next_length, predictor_sign, ArcLengthSettings, ArcStep,
+    PathTrace,
 };
 pub use iteration::{FirstStep, IterationPlan, Iterations};
 pub use predictor::{PredictorCheck, PredictorMemory};

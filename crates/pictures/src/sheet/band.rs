@@ -37,7 +37,11 @@ impl Band {
             p[2] - self.centre[2],
         ];
         let t = dot(d, self.e2).atan2(dot(d, self.e1));
-        let t = if t < 0.0 { t + std::f64::consts::TAU } else { t };
+        let t = if t < 0.0 {
+            t + std::f64::consts::TAU
+        } else {
+            t
+        };
         (t, dot(d, self.axis))
     }
 }
@@ -77,13 +81,13 @@ pub fn closed_band(mesh: &Mesh) -> Option<Band> {
             normals.push((cell, n));
         }
     }
-    if !(total > 0.0) || sum.norm() > BAND_TOLERANCE * total {
+    if total.is_nan() || total <= 0.0 || sum.norm() > BAND_TOLERANCE * total {
         return None;
     }
     let eig = SymmetricEigen::new(m);
     let k = (0..3).min_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]))?;
     let trace = m.trace();
-    if !(trace > 0.0) || eig.eigenvalues[k] > BAND_TOLERANCE * trace {
+    if trace.is_nan() || trace <= 0.0 || eig.eigenvalues[k] > BAND_TOLERANCE * trace {
         return None;
     }
     let mut axis: Vector3<f64> = eig.eigenvectors.column(k).into_owned().normalize();
