@@ -5,7 +5,8 @@ topology-like data of crates/opt/examples/bench_mma.rs) to a file; this script t
 mmapy.mmasub on it (first iteration, the same MMA parameters: move 0.5, asyinit 0.5,
 albefa 0.1, raa0 1e-5, a0 = 1, a = 0, c = 1000, d = 1) and bench_mma --case on the same
 file, one thread each, and writes the median times, their ratio and max |x_ours - x_mmapy|
-to docs/peers.md, with the difference to mmapy's subsolv run to 1e-13.
+to target/peers/mma.md (its section of docs/peers.md, which run.sh assembles), with the
+difference to mmapy's subsolv run to 1e-13.
 
 Run through scripts/peers/run.sh, which creates the virtual environment; by hand:
     target/peers-venv/bin/python scripts/peers/mma_peer.py [repeats]
@@ -106,17 +107,6 @@ def main():
 def write_doc(rows, repeats):
     load = os.getloadavg()[0]
     lines = [
-        "# Peers, side by side",
-        "",
-        "Each comparison runs the same cases through a peer and through lce-design in one",
-        "run of `scripts/peers/run.sh`, one thread each, on the project's machine. The",
-        "script installs the peers into a virtual environment under `target/peers-venv`",
-        "with pip and rewrites this file; it takes minutes and is not part of CI:",
-        "",
-        "```",
-        "bash scripts/peers/run.sh [repeats]",
-        "```",
-        "",
         "## MMA update: mmapy 0.3.1",
         "",
         "One MMA update (the subproblem built and solved, first iteration) on the seeded",
@@ -144,7 +134,7 @@ def write_doc(rows, repeats):
         lines.append(f"| {n} | {m} | {tp:.2f} | {to:.2f} | {ratio:.1f}× | {dx:.1e} | {dx_tight:.1e} "
                      f"| {status} |")
     lines.append("")
-    with open(os.path.join(ROOT, "docs", "peers.md"), "w") as f:
+    with open(os.path.join(WORK, "mma.md"), "w") as f:
         f.write("\n".join(lines))
 
 
