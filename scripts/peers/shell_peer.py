@@ -77,7 +77,8 @@ def kratos_solve(mesh_file, loads, tolerance):
     builder = K.ResidualBasedBlockBuilderAndSolver(linear)
     strategy = K.ResidualBasedNewtonRaphsonStrategy(mp, scheme, criterion, builder, 60,
                                                     False, False, True)
-    strategy.SetEchoLevel(0)
+    # echo level 1 prints the criterion's ratio of each iteration, which run_kratos parses
+    strategy.SetEchoLevel(1)
     iterations, converged = [], True
     t = time.perf_counter()
     strategy.Initialize()
