@@ -297,3 +297,69 @@ fn a_sweep_checks_every_value_before_solving() {
     );
     assert!(!out.exists());
 }
+
+/// `thermal.director_file` (docs/design-files.md, "thermal"): a file giving every cell of
+/// the strip the direction y gives the strip of `director_deg: 90` (the same model up to the
+/// round-off of cos 90°), its strains along and across exchanged; a missing file, or a file
+/// together with `director`, exits with status 2 naming the field.
+#[test]
+fn a_director_file_gives_the_thermal_shell_its_directors() {
+    let dir = Scratch::new("thermal-director-file");
+    let rows: String = (0..48).map(|e| format!("{e},0,1,0\n")).collect();
+    dir.write("y.csv", &format!("element,dx,dy,dz\n{rows}"));
+    let by_angle = dir.design(
+        "angle.json",
+        &Design::shipped("thermal-strip.json").set("thermal.director_deg", 90.0),
+    );
+    let by_file = dir.design(
+        "file.json",
+        &Design::shipped("thermal-strip.json").set("thermal.director_file", "y.csv"),
+    );
+    let (a, b) = (dir.join("angle"), dir.join("file"));
+    run_ok(&["simulate", s(&by_angle), "--out", s(&a)]);
+    let text = run_ok(&["check", s(&by_file)]);
+    assert!(text.contains("director per element from y.csv"), "{text}");
+    run_ok(&["simulate", s(&by_file), "--out", s(&b)]);
+    let (ra, rb) = (result(&a), result(&b));
+    let (par, perp) = strains(294.15);
+    for probe in ["tip", "corner"] {
+        let (ua, ub) = (
+            floats(&ra["probes"][probe]["displacement"]),
+            floats(&rb["probes"][probe]["displacement"]),
+        );
+        for k in 0..3 {
+            assert!((ua[k] - ub[k]).abs() < 1e-12, "{probe}: {ua:?} vs {ub:?}");
+        }
+    }
+    // the director along y: the tip moves by L ε⊥ along x, the width changes by W ε∥
+    let tip = floats(&rb["probes"]["tip"]["displacement"]);
+    let corner = floats(&rb["probes"]["corner"]["displacement"]);
+    assert!(
+        relative(tip[0], 20.0 * perp) < 1e-8,
+        "{} vs {}",
+        tip[0],
+        20.0 * perp
+    );
+    assert!(relative(corner[1] - tip[1], 3.0 * par) < 1e-8);
+    for (tag, design, words) in [
+        (
+            "missing",
+            Design::shipped("thermal-strip.json").set("thermal.director_file", "none.csv"),
+            ["thermal.director_file", "cannot use the director file"],
+        ),
+        (
+            "both",
+            Design::shipped("thermal-strip.json")
+                .set("thermal.director_file", "y.csv")
+                .set("thermal.director", "along_walls"),
+            ["thermal.director_file", "not both"],
+        ),
+    ] {
+        let file = dir.design(&format!("{tag}.json"), &design);
+        let (code, text) = run(&["simulate", s(&file), "--out", s(&dir.join(tag))]);
+        assert_eq!(code, 2, "{tag}: {text}");
+        for w in words {
+            assert!(text.contains(w), "{tag}: no '{w}' in {text}");
+        }
+    }
+}

@@ -80,6 +80,30 @@ pub(crate) fn resolve(mut design: Design, file: &Path) -> Result<Design, DesignE
         })?;
         design.actuation.cell_directors.0 = Some(std::sync::Arc::new(directors));
     }
+    if let Some(path) = design
+        .thermal
+        .as_ref()
+        .and_then(|t| t.director_file.clone())
+    {
+        let invalid = |field: &str, msg: String| DesignError::Invalid {
+            file: file.to_path_buf(),
+            field: field.into(),
+            msg,
+        };
+        let mesh = design
+            .shell_mesh()
+            .map_err(|msg| invalid("geometry", msg))?;
+        let resolved = file.parent().unwrap_or(Path::new("")).join(&path);
+        let directors = crate::director::read_director_csv(&resolved, &mesh).map_err(|e| {
+            invalid(
+                "thermal.director_file",
+                format!(
+                    "cannot use the director file (paths are relative to the design's folder): {e}"
+                ),
+            )
+        })?;
+        design.actuation.cell_directors.0 = Some(std::sync::Arc::new(directors));
+    }
     if let Illumination::File { path } = &design.illumination {
         // the design's folder (empty in the working folder) joined with the path, which
         // replaces it when absolute

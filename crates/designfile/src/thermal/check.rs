@@ -124,6 +124,13 @@ fn optimised(f: &Fields, d: &Design, t: &Thermal) -> Check {
 
 fn thermal(f: &Fields, d: &Design, t: &Thermal) -> Check {
     f.range("thermal.director_deg", t.director_deg, "finite", |_| true)?;
+    if t.director.is_some() && t.director_file.is_some() {
+        return f.fail(
+            "thermal.director_file",
+            "is given together with thermal.director: give the director per element by one \
+             of them, not both",
+        );
+    }
     if t.director == Some(ThermalDirector::AlongWalls) && d.geometry.honeycomb_spec().is_none() {
         return f.fail(
             "thermal.director",

@@ -49,7 +49,10 @@ pub(crate) fn describe(t: &Thermal) -> String {
         }
     };
     let director = match t.director {
-        None => format!("director at {} deg from x", num(t.director_deg)),
+        None => match &t.director_file {
+            Some(path) => format!("director per element from {}", path.display()),
+            None => format!("director at {} deg from x", num(t.director_deg)),
+        },
         Some(ThermalDirector::AlongWalls) => format!(
             "director along the walls (the solid cells at {} deg from x)",
             num(t.director_deg)

@@ -79,6 +79,11 @@ pub struct Thermal {
     /// everywhere).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub director: Option<ThermalDirector>,
+    /// The director per element from a file instead, relative to the design's folder: the
+    /// CSV of `actuation.director_file` (`element,dx,dy,dz`, each direction projected on its
+    /// element's plane), read into the design's cell directors by the resolution stage.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub director_file: Option<std::path::PathBuf>,
     /// T_ref (K): the temperature at which the sheet is stress free.
     pub reference_temperature: f64,
     pub order: Order,

@@ -149,8 +149,19 @@ pub fn thermal_shell(design: &Design) -> Result<ThermalShell, RouteError> {
     };
     let (supports, loads) = supports_and_loads(&light.model);
     let source = Arc::new(thermal_source(design, t, strain)?);
-    let model = match t.director {
-        None => ShellModel::with_physics(
+    let model = match (t.director, &design.actuation.cell_directors.0) {
+        (None, Some(directors)) => ShellModel::with_physics_cell_directors(
+            light.model.mesh.clone(),
+            Arc::new(section),
+            source,
+            &directors
+                .iter()
+                .map(|d| Vector3::from(*d))
+                .collect::<Vec<_>>(),
+            &supports,
+            &loads,
+        )?,
+        (None, None) => ShellModel::with_physics(
             light.model.mesh.clone(),
             Arc::new(section),
             source,
@@ -158,7 +169,7 @@ pub fn thermal_shell(design: &Design) -> Result<ThermalShell, RouteError> {
             &supports,
             &loads,
         )?,
-        Some(ThermalDirector::AlongWalls) => ShellModel::with_physics_cell_directors(
+        (Some(ThermalDirector::AlongWalls), _) => ShellModel::with_physics_cell_directors(
             light.model.mesh.clone(),
             Arc::new(section),
             source,
