@@ -9,6 +9,9 @@
 //! - the VTU series and its motion.pvd index are well formed;
 //! - light from a direction lights the faces toward it (max(0, −n·l) × intensity) on its
 //!   sector only, and the strain follows the light with its response time as 1 − e^(−t/τ);
+//! - light schedules per region: each cell of a comb is at its region's ramp-hold-ramp
+//!   factor (or the main one outside the regions) in every VTU frame (1e-12); unknown sets,
+//!   a cell in two regions and bad times exit 2 naming the field;
 //! - bad values exit 2 naming the field and its range; a failed run exits 1 naming its last
 //!   converged time, with its results written.
 
@@ -429,4 +432,187 @@ fn a_light_from_a_direction_lights_the_faces_toward_it_and_the_strain_follows_wi
     }
     println!("kinetics: largest error of the strain's level {worst:.2e}");
     assert!(worst < 1e-12, "{worst}");
+}
+
+/// The cell scalar `name` of a VTU frame, one value per cell.
+fn cell_values(path: &std::path::Path, name: &str) -> Vec<f64> {
+    use vtkio::model::{Attribute, DataSet, IOBuffer, Piece};
+    let vtk = vtkio::Vtk::import(path).unwrap();
+    let DataSet::UnstructuredGrid { pieces, .. } = vtk.data else {
+        panic!("{}: not an unstructured grid", path.display());
+    };
+    let Some(Piece::Inline(piece)) = pieces.into_iter().next() else {
+        panic!("{}: no inline piece", path.display());
+    };
+    for a in &piece.data.cell {
+        if let Attribute::DataArray(d) = a {
+            if d.name == name {
+                return match &d.data {
+                    IOBuffer::F64(v) => v.clone(),
+                    other => panic!("{name}: unexpected buffer {other:?}"),
+                };
+            }
+        }
+    }
+    panic!("{}: no cell scalar {name}", path.display())
+}
+
+/// The ramp-hold-ramp factor written out: 0 before `delay`, then within each `period` up
+/// over `up`, held for `hold`, down over `down`, 0 after `cycles` periods.
+fn ramp(t: f64, delay: f64, up: f64, hold: f64, down: f64, period: f64, cycles: f64) -> f64 {
+    let t = t - delay;
+    if t < 0.0 || t >= cycles * period {
+        return 0.0;
+    }
+    let tau = t % period;
+    if tau < up {
+        tau / up
+    } else if tau < up + hold {
+        1.0
+    } else if tau < up + hold + down {
+        1.0 - (tau - up - hold) / down
+    } else {
+        0.0
+    }
+}
+
+/// A free comb (18 × 7 mm, 3 × 1 holes) without gravity, its illumination 0.5, under the
+/// light `light`, in steps from 1 ms to 6 ms with a frame every 1 ms.
+fn comb(light: Value) -> Value {
+    json!({
+        "name": "comb",
+        "geometry": {"kind": "honeycomb", "length": 18.0, "width": 7.0, "wall": 0.8,
+                     "along": 3, "across": 1, "layers": 1, "thickness": 0.5},
+        "material": {"young": 1.0, "poisson": 0.3},
+        "actuation": {"strain_parallel": -0.05, "strain_perpendicular": 0.0, "director_deg": 0.0,
+                      "profile": {"kind": "linear"}},
+        "supports": [],
+        "probes": {"tip": [18.0, 0.0, 0.0]},
+        "illumination": {"kind": "uniform", "level": 0.5},
+        "dynamics": {"density": DENSITY, "duration": 0.006, "step": 1e-3,
+                     "output_interval": 1e-3, "light": light}
+    })
+}
+
+/// Schedules per region through the design file (docs/design-files.md, "dynamics"): the comb's
+/// walls_x_min cells start 1 ms late and ramp up over 1 ms and down over 2 ms; its walls_x_max
+/// cells start at 0.5 ms and repeat twice a 3 ms cycle up over 2 ms and down over 0.5 ms; the
+/// other cells follow the main cycle (up 2 ms, hold 1 ms, down 1 ms). In every frame at
+/// t = 0, 1, …, 6 ms each cell's light is 0.5 × its schedule's factor at t, written out here
+/// (1e-12). Then the bad regions exit 2 naming the field.
+#[test]
+fn each_region_of_a_comb_is_lit_on_its_own_schedule() {
+    let dir = Scratch::new("dynamics-regions");
+    let light = json!({
+        "loading": 0.002, "hold": 0.001, "unloading": 0.001,
+        "regions": [
+            {"regions": ["walls_x_min"], "loading": 0.001, "unloading": 0.002, "delay": 0.001},
+            {"regions": ["walls_x_max"], "loading": 0.002, "unloading": 0.0005, "period": 0.003,
+             "cycles": 2, "delay": 0.0005}
+        ]
+    });
+    let design = write(&dir, "comb.json", &comb(light.clone()));
+    let out = dir.join("comb");
+    run_ok(&["dynamics", s(&design), "--out", s(&out)]);
+    let mesh =
+        lce_designfile::build::mesh_of(&lce_designfile::load_design(&design).unwrap()).unwrap();
+    let n = mesh.cells.len();
+    let mut region = vec![0; n];
+    for (k, set) in [(1, "walls_x_min"), (2, "walls_x_max")] {
+        for &c in &mesh.element_sets[set] {
+            region[c] = k;
+        }
+    }
+    let counts: Vec<usize> = (0..3)
+        .map(|k| region.iter().filter(|&&r| r == k).count())
+        .collect();
+    println!("comb: {n} cells, {counts:?} on the main, first and second schedule");
+    assert!(counts.iter().all(|&c| c > 0), "{counts:?}");
+    let factor = |k: usize, t: f64| match k {
+        0 => ramp(t, 0.0, 0.002, 0.001, 0.001, 0.004, 1.0),
+        1 => ramp(t, 0.001, 0.001, 0.0, 0.002, 0.003, 1.0),
+        _ => ramp(t, 0.0005, 0.002, 0.0, 0.0005, 0.003, 2.0),
+    };
+    let mut worst: f64 = 0.0;
+    let mut lit = [false; 3];
+    for frame in 0..=6 {
+        let t = 1e-3 * frame as f64;
+        let light = cell_values(&out.join(format!("frames/frame-{frame:05}.vtu")), "light");
+        assert_eq!(light.len(), n);
+        for (c, l) in light.iter().enumerate() {
+            let exact = 0.5 * factor(region[c], t);
+            lit[region[c]] |= exact > 0.0;
+            worst = worst.max((l - exact).abs());
+        }
+    }
+    println!("regions: largest error of a cell's light {worst:.2e}");
+    assert!(worst < 1e-12, "{worst}");
+    assert_eq!(lit, [true; 3]);
+
+    let cases: [(usize, &str, Value, &str, &str); 6] = [
+        (
+            1,
+            "regions",
+            json!(["walls_x_max", "wings"]),
+            "dynamics.light.regions[1].regions[1]",
+            "no element set 'wings' (its element sets are walls, solid, walls_top",
+        ),
+        (
+            1,
+            "regions",
+            json!(["walls"]),
+            "dynamics.light.regions[1].regions[0]",
+            "is also in dynamics.light.regions[0]",
+        ),
+        (
+            1,
+            "loading",
+            json!(-0.001),
+            "dynamics.light.regions[1].loading",
+            "must be >= 0",
+        ),
+        (
+            0,
+            "delay",
+            json!(-1.0),
+            "dynamics.light.regions[0].delay",
+            "must be >= 0",
+        ),
+        (
+            1,
+            "period",
+            json!(0.002),
+            "dynamics.light.regions[1].period",
+            "must be > 0 and >= loading + hold + unloading = 0.0025",
+        ),
+        (
+            0,
+            "regions",
+            json!([]),
+            "dynamics.light.regions[0].regions",
+            "must name at least one element set",
+        ),
+    ];
+    for (i, key, value, field, message) in cases {
+        let mut l = light.clone();
+        l["regions"][i][key] = value;
+        let bad = write(&dir, "bad.json", &comb(l));
+        let (code, text) = run(&["dynamics", s(&bad), "--out", s(&dir.join("bad"))]);
+        assert_eq!(code, 2, "{field}: {text}");
+        assert!(
+            text.contains("bad.json") && text.contains(field) && text.contains(message),
+            "{field}: {text}"
+        );
+    }
+    let mut d = strip(json!({"density": DENSITY, "duration": 0.002, "step": 1e-3,
+                            "output_interval": 1e-3, "light": light}));
+    d["name"] = json!("strip");
+    let bad = write(&dir, "bad.json", &d);
+    let (code, text) = run(&["dynamics", s(&bad), "--out", s(&dir.join("bad"))]);
+    assert_eq!(code, 2, "{text}");
+    assert!(
+        text.contains("dynamics.light.regions[0].regions[0]")
+            && text.contains("its element sets are none"),
+        "{text}"
+    );
 }

@@ -9,7 +9,7 @@ use std::sync::Arc;
 use lce_fem::dynamics::shadow::{cell_geometry, visible_cells};
 use lce_fem::dynamics::{
     DirectionalLight, Dynamics, DynamicsSettings, FixedLight, LightField, LightRegion,
-    LoadSchedule, StepControl,
+    LoadSchedule, RampHoldRamp, RegionSchedules, StepControl,
 };
 use lce_fem::mesh::{CellKind, Mesh};
 use lce_fem::model::{ShellModel, ShellState};
@@ -528,4 +528,56 @@ fn a_step_lights_the_cells_as_they_were_at_its_start() {
         d.motion().state.positions[strip.mesh.nearest_node([4.0, 0.0, 0.0], None).unwrap().node];
     println!("tip at {tip:?}");
     assert!(tilted && tip.z > 0.1, "{tip:?}");
+}
+
+/// Schedules per region: each cell is at its pattern level times its region's ramp-hold-ramp
+/// factor, computed by hand at times on the ramps, the hold and the rest (1e-15); a region
+/// index past the schedules or a pattern of the wrong length is refused.
+#[test]
+fn each_region_follows_its_own_schedule() {
+    let plate = model(
+        Mesh::rectangle(2.0, 1.0, 2, 1, CellKind::Quad),
+        0.1,
+        0.3,
+        0.0,
+    );
+    let state = ShellState::reference(&plate.mesh);
+    // region 0: up over 2, hold 1, down over 1, period 5; region 1: up over 0.5, period 1
+    let slow = RampHoldRamp::new(2.0, 1.0, 1.0, 5.0).unwrap();
+    let fast = RampHoldRamp::new(0.5, 0.0, 0.5, 1.0).unwrap();
+    let light = RegionSchedules {
+        illumination: vec![0.8, 0.5],
+        region: vec![0, 1],
+        schedules: vec![Arc::new(slow), Arc::new(fast)],
+    };
+    light.check(&plate).unwrap();
+    let by_hand = [
+        (0.5, [0.8 * 0.25, 0.5 * 1.0]),
+        (1.25, [0.8 * 0.625, 0.5 * 0.5]),
+        (2.5, [0.8, 0.5 * 1.0]),
+        (3.75, [0.8 * 0.25, 0.5 * 0.5]),
+        (4.5, [0.0, 0.5 * 1.0]),
+        (5.5, [0.8 * 0.25, 0.5 * 1.0]),
+    ];
+    for (t, expected) in by_hand {
+        let got = levels(&light, t, &plate, &state);
+        for (g, e) in got.iter().zip(expected) {
+            assert!(
+                (g - e).abs() < 1e-15,
+                "t = {t}: {got:?} against {expected:?}"
+            );
+        }
+    }
+    let past = RegionSchedules {
+        illumination: vec![1.0, 1.0],
+        region: vec![0, 2],
+        schedules: vec![Arc::new(slow), Arc::new(fast)],
+    };
+    assert!(past.check(&plate).is_err());
+    let short = RegionSchedules {
+        illumination: vec![1.0],
+        region: vec![0, 1],
+        schedules: vec![Arc::new(slow), Arc::new(fast)],
+    };
+    assert!(short.check(&plate).is_err());
 }

@@ -10,7 +10,7 @@ use crate::error::DesignError;
 use crate::format::num;
 use crate::schema::{Design, Illumination, Vec3};
 
-use super::{DynamicsSection, Floor, LightSchedule, MAX_FRAMES};
+use super::{DynamicsSection, Floor, LightSchedule, RegionSchedule, MAX_FRAMES};
 
 type Check = Result<(), DesignError>;
 
@@ -103,6 +103,15 @@ pub(crate) fn check(d: &Design, file: &Path) -> Check {
     }
     if let Some(light) = &s.light {
         check_light(&f, light)?;
+        let names = d.geometry.element_set_names();
+        for (i, r) in light.regions.iter().enumerate() {
+            check_region(
+                &f,
+                &format!("dynamics.light.regions[{i}]"),
+                r,
+                names.as_deref(),
+            )?;
+        }
     }
     Ok(())
 }
@@ -187,20 +196,69 @@ fn check_floor(f: &Fields, d: &Design, floor: &Floor) -> Check {
     Ok(())
 }
 
-fn check_light(f: &Fields, l: &LightSchedule) -> Check {
-    f.nonnegative("dynamics.light.loading", l.loading)?;
-    f.nonnegative("dynamics.light.hold", l.hold)?;
-    f.nonnegative("dynamics.light.unloading", l.unloading)?;
-    let busy = l.loading + l.hold + l.unloading;
+/// A ramp-hold-ramp cycle under `field`: its times >= 0, its period > 0 and at least
+/// loading + hold + unloading, at least one cycle.
+fn check_cycle(f: &Fields, field: &str, times: [f64; 4], cycles: usize) -> Check {
+    let [loading, hold, unloading, period] = times;
+    f.nonnegative(&format!("{field}.loading"), loading)?;
+    f.nonnegative(&format!("{field}.hold"), hold)?;
+    f.nonnegative(&format!("{field}.unloading"), unloading)?;
+    let busy = loading + hold + unloading;
     f.range(
-        "dynamics.light.period",
-        l.period(),
+        &format!("{field}.period"),
+        period,
         &format!("> 0 and >= loading + hold + unloading = {}", num(busy)),
         |v| v > 0.0 && v >= busy,
     )?;
-    if l.cycles < 1 {
-        return f.fail("dynamics.light.cycles", "must be >= 1 (got 0)");
+    if cycles < 1 {
+        return f.fail(&format!("{field}.cycles"), "must be >= 1 (got 0)");
     }
+    Ok(())
+}
+
+/// A region's schedule: its cycle, its delay >= 0 and at least one element set, each one the
+/// mesh has (`names`; None while a Gmsh mesh is unread, checked when the run is built).
+fn check_region(f: &Fields, field: &str, r: &RegionSchedule, names: Option<&[String]>) -> Check {
+    check_cycle(
+        f,
+        field,
+        [r.loading, r.hold, r.unloading, r.period()],
+        r.cycles,
+    )?;
+    f.nonnegative(&format!("{field}.delay"), r.delay)?;
+    if r.regions.is_empty() {
+        return f.fail(
+            &format!("{field}.regions"),
+            "must name at least one element set",
+        );
+    }
+    if let Some(names) = names {
+        for (j, name) in r.regions.iter().enumerate() {
+            if !names.contains(name) {
+                return f.fail(
+                    &format!("{field}.regions[{j}]"),
+                    format!(
+                        "the mesh has no element set '{name}' (its element sets are {})",
+                        if names.is_empty() {
+                            "none".to_string()
+                        } else {
+                            names.join(", ")
+                        }
+                    ),
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
+fn check_light(f: &Fields, l: &LightSchedule) -> Check {
+    check_cycle(
+        f,
+        "dynamics.light",
+        [l.loading, l.hold, l.unloading, l.period()],
+        l.cycles,
+    )?;
     f.nonnegative("dynamics.light.intensity", l.intensity)?;
     f.nonnegative("dynamics.light.response_time", l.response_time)?;
     match &l.direction {

@@ -75,5 +75,19 @@ pub(crate) fn describe(s: &DynamicsSection) -> String {
         None => "off (no light schedule)".into(),
     };
     let _ = writeln!(w, "light:        {light}");
+    for r in s.light.iter().flat_map(|l| &l.regions) {
+        let _ = writeln!(
+            w,
+            "              on {}: from t = {}, ramp up {}, hold {}, ramp down {}, period {}, \
+             {} cycle(s)",
+            r.regions.join(", "),
+            num(r.delay),
+            num(r.loading),
+            num(r.hold),
+            num(r.unloading),
+            num(r.period()),
+            r.cycles
+        );
+    }
     text
 }

@@ -21,7 +21,7 @@ mod run;
 
 pub(crate) use check::check;
 pub(crate) use describe::describe;
-pub use run::{run, DynamicsRun};
+pub use run::{run, DynamicsRun, RegionCycle};
 
 use serde::{Deserialize, Serialize};
 
@@ -147,8 +147,9 @@ pub struct FrictionSet {
 /// The light's ramp-hold-ramp cycle, repeated `cycles` times with the period `period`; with
 /// a `direction`, light travelling along it onto the design's lit cells (docs/theory.md §14,
 /// "Light from a direction"), and with a `response_time`, the strain's first-order kinetics
-/// ("Kinetics of the strain").
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// ("Kinetics of the strain"); with `regions`, a cycle of its own on the cells of each of
+/// them ("Light schedules per region").
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LightSchedule {
     pub loading: f64,
@@ -176,6 +177,40 @@ pub struct LightSchedule {
     /// τ of the strain's kinetics, τ ds/dt = I − s (0: the strain follows the light).
     #[serde(default)]
     pub response_time: f64,
+    /// The regions lit on schedules of their own; a cell in none of them follows this
+    /// section's cycle.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub regions: Vec<RegionSchedule>,
+}
+
+/// The cells of the element sets `regions` lit on their own ramp-hold-ramp cycle, from the
+/// time `delay` on, repeated `cycles` times with the period `period`:
+/// λ_r(t) = 0 for t < delay or t − delay ≥ cycles × period, else the cycle's factor at
+/// t − delay.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RegionSchedule {
+    pub regions: Vec<String>,
+    pub loading: f64,
+    #[serde(default)]
+    pub hold: f64,
+    pub unloading: f64,
+    /// Absent: loading + hold + unloading.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub period: Option<f64>,
+    #[serde(default = "default_cycles")]
+    pub cycles: usize,
+    /// The start of the first cycle (absent: 0).
+    #[serde(default)]
+    pub delay: f64,
+}
+
+impl RegionSchedule {
+    /// The period, given or loading + hold + unloading.
+    pub fn period(&self) -> f64 {
+        self.period
+            .unwrap_or(self.loading + self.hold + self.unloading)
+    }
 }
 
 fn default_intensity() -> f64 {

@@ -8,14 +8,14 @@ use std::path::Path;
 use lce_fem::contact::{ContactSettings, Friction, RigidContact, RigidPlane};
 use lce_fem::dynamics::{
     DirectionalLight, Dynamics, DynamicsError, DynamicsSettings, FixedLight, LightField,
-    LoadSchedule, RampHoldRamp, Rayleigh, StepControl,
+    LoadSchedule, RampHoldRamp, Rayleigh, RegionSchedules, StepControl,
 };
 use lce_fem::model::{ShellModel, ShellState, NODE_DOFS};
 use lce_fem::solver::NewtonSettings;
 use nalgebra::Vector3;
 
 use super::light::SectorLight;
-use super::{DynamicsSection, Floor};
+use super::{DynamicsSection, Floor, RegionSchedule};
 use crate::error::DesignError;
 use crate::format::num;
 use crate::schema::Design;
@@ -28,6 +28,9 @@ pub struct DynamicsRun {
     pub contact: Option<RigidContact>,
     /// The light's cycle and the number of cycles (None: the light stays off).
     pub light: Option<(RampHoldRamp, usize)>,
+    /// The schedules per region: k(c) of each design cell (0: the light's cycle, k ≥ 1: the
+    /// region schedule k − 1) and the regions' cycles (None: every cell on the light's cycle).
+    pub regions: Option<(Vec<usize>, Vec<RegionCycle>)>,
     /// The direction the light travels in and cos(θ/2) of its lit sector θ (None: the
     /// illumination as given, whatever the shape).
     pub direction: Option<(Vector3<f64>, f64)>,
@@ -41,6 +44,30 @@ pub struct DynamicsRun {
     pub duration: f64,
     /// The times of the output frames, ascending, the last one `duration`.
     pub output_times: Vec<f64>,
+}
+
+/// The cycle of a region's light: the ramp-hold-ramp, the number of cycles and the delay.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RegionCycle {
+    pub cycle: RampHoldRamp,
+    pub cycles: usize,
+    pub delay: f64,
+}
+
+impl RegionCycle {
+    /// λ(t) = 0 for t < delay or t − delay ≥ cycles × period, else the cycle's factor at
+    /// t − delay.
+    pub fn schedule(self) -> Box<dyn LoadSchedule> {
+        let end = self.cycles as f64 * self.cycle.period;
+        Box::new(move |t: f64| {
+            let tau = t - self.delay;
+            if tau >= 0.0 && tau < end {
+                self.cycle.factor(tau)
+            } else {
+                0.0
+            }
+        })
+    }
 }
 
 /// The run of the `dynamics` section of `d` (checked by the design's validation) on its
@@ -65,13 +92,18 @@ pub fn run(d: &Design, model: &ShellModel, file: &Path) -> Result<DynamicsRun, D
         .transpose()?;
     let light = s
         .light
+        .as_ref()
         .map(|l| {
             RampHoldRamp::new(l.loading, l.hold, l.unloading, l.period())
                 .map(|r| (r, l.cycles))
                 .map_err(|e| invalid("dynamics.light", e.to_string()))
         })
         .transpose()?;
-    let direction = s.light.and_then(|l| {
+    let regions = match &s.light {
+        Some(l) if !l.regions.is_empty() => Some(region_cycles(&l.regions, model, file)?),
+        _ => None,
+    };
+    let direction = s.light.as_ref().and_then(|l| {
         l.direction.map(|v| {
             let theta = l.sector();
             let cos_half = if theta >= 180.0 {
@@ -86,13 +118,73 @@ pub fn run(d: &Design, model: &ShellModel, file: &Path) -> Result<DynamicsRun, D
         settings: settings(s),
         contact,
         light,
+        regions,
         direction,
-        intensity: s.light.map_or(1.0, |l| l.intensity),
-        response_time: s.light.map_or(0.0, |l| l.response_time),
+        intensity: s.light.as_ref().map_or(1.0, |l| l.intensity),
+        response_time: s.light.as_ref().map_or(0.0, |l| l.response_time),
         initial_velocity: Vector3::from(s.initial_velocity.unwrap_or_default()),
         duration: s.duration,
         output_times: s.output_times(),
     })
+}
+
+/// k(c) of every design cell (0: in no region, k: in `regions[k − 1]`) and the regions'
+/// cycles. A set the mesh does not have, or a cell in two regions, is an error naming the
+/// field.
+fn region_cycles(
+    regions: &[RegionSchedule],
+    model: &ShellModel,
+    file: &Path,
+) -> Result<(Vec<usize>, Vec<RegionCycle>), DesignError> {
+    let invalid = |field: String, msg: String| DesignError::Invalid {
+        file: file.to_path_buf(),
+        field,
+        msg,
+    };
+    let sets = &model.mesh.element_sets;
+    let mut region = vec![0; model.n_cells()];
+    let mut cycles = Vec::with_capacity(regions.len());
+    for (i, r) in regions.iter().enumerate() {
+        let field = format!("dynamics.light.regions[{i}]");
+        let cycle = RampHoldRamp::new(r.loading, r.hold, r.unloading, r.period())
+            .map_err(|e| invalid(field.clone(), e.to_string()))?;
+        for (j, name) in r.regions.iter().enumerate() {
+            let Some(cells) = sets.get(name) else {
+                let known: Vec<&str> = sets.keys().map(String::as_str).collect();
+                return Err(invalid(
+                    format!("{field}.regions[{j}]"),
+                    format!(
+                        "the mesh has no element set '{name}' (its element sets are {})",
+                        if known.is_empty() {
+                            "none".to_string()
+                        } else {
+                            known.join(", ")
+                        }
+                    ),
+                ));
+            };
+            for &c in cells {
+                let k = region[c];
+                if k != 0 && k != i + 1 {
+                    return Err(invalid(
+                        format!("{field}.regions[{j}]"),
+                        format!(
+                            "element {c} of the set '{name}' is also in \
+                             dynamics.light.regions[{}]: a cell may follow one schedule only",
+                            k - 1
+                        ),
+                    ));
+                }
+                region[c] = i + 1;
+            }
+        }
+        cycles.push(RegionCycle {
+            cycle,
+            cycles: r.cycles,
+            delay: r.delay,
+        });
+    }
+    Ok((region, cycles))
 }
 
 /// The integrator's settings of the section.
@@ -195,21 +287,31 @@ impl DynamicsRun {
         }
     }
 
-    /// The light field of the illumination `level` scaled by the intensity and λ(t): from
-    /// the direction on the lit sector (`SectorLight`) or, without one, fixed (`FixedLight`).
+    /// The light field of the illumination `level` scaled by the intensity and λ(t), or by
+    /// each region's λ_r(t) on its cells (`RegionSchedules`): from the direction on the lit
+    /// sector (`SectorLight`) or, without one, fixed.
     fn light_field(&self, level: &[f64]) -> Result<Box<dyn LightField>, DynamicsError> {
         let levels: Vec<f64> = level.iter().map(|l| l * self.intensity).collect();
-        Ok(match self.direction {
-            Some((direction, cos_half)) => Box::new(SectorLight {
-                light: DirectionalLight::new(direction, Box::new(|_: f64| 1.0))?,
-                levels,
-                schedule: self.schedule(),
-                cos_half,
+        let fixed: Box<dyn LightField> = match &self.regions {
+            Some((region, cycles)) => Box::new(RegionSchedules {
+                illumination: levels,
+                region: region.clone(),
+                schedules: std::iter::once(self.schedule().into())
+                    .chain(cycles.iter().map(|c| c.schedule().into()))
+                    .collect(),
             }),
             None => Box::new(FixedLight {
                 illumination: levels,
                 schedule: self.schedule().into(),
             }),
+        };
+        Ok(match self.direction {
+            Some((direction, cos_half)) => Box::new(SectorLight {
+                light: DirectionalLight::new(direction, Box::new(|_: f64| 1.0))?,
+                fixed,
+                cos_half,
+            }),
+            None => fixed,
         })
     }
 
@@ -222,7 +324,10 @@ impl DynamicsRun {
         model: &'m ShellModel,
         level: &[f64],
     ) -> Result<Dynamics<'m>, DynamicsError> {
-        let plain = self.direction.is_none() && self.intensity == 1.0 && self.response_time == 0.0;
+        let plain = self.direction.is_none()
+            && self.regions.is_none()
+            && self.intensity == 1.0
+            && self.response_time == 0.0;
         let mut dynamics = match &self.contact {
             _ if !plain => Dynamics::with_light(
                 model,

@@ -51,6 +51,49 @@ impl LightField for FixedLight {
     }
 }
 
+/// A fixed pattern I_c with a schedule per region: cell c follows the schedule k(c) of its
+/// region, I_c(t) = λ_{k(c)}(t) I_c, whatever the configuration (docs/theory.md §14, "Light
+/// schedules per region").
+pub struct RegionSchedules {
+    pub illumination: Vec<f64>,
+    /// k(c), the index into `schedules` of each design cell.
+    pub region: Vec<usize>,
+    pub schedules: Vec<Arc<dyn LoadSchedule>>,
+}
+
+impl LightField for RegionSchedules {
+    fn levels(&self, time: f64, _model: &ShellModel, _state: &ShellState, levels: &mut [f64]) {
+        let factors: Vec<f64> = self.schedules.iter().map(|s| s.factor(time)).collect();
+        for ((l, i), k) in levels.iter_mut().zip(&self.illumination).zip(&self.region) {
+            *l = factors[*k] * i;
+        }
+    }
+
+    fn check(&self, model: &ShellModel) -> Result<(), DynamicsError> {
+        let n = model.n_cells();
+        if self.illumination.len() != n {
+            return Err(FemError::IlluminationLength {
+                expected: n,
+                got: self.illumination.len(),
+            }
+            .into());
+        }
+        if self.region.len() != n {
+            return Err(DynamicsError::InvalidSettings(format!(
+                "the light's schedules name the region of {} cells, but the mesh has {n} cells",
+                self.region.len()
+            )));
+        }
+        match self.region.iter().find(|&&k| k >= self.schedules.len()) {
+            Some(k) => Err(DynamicsError::InvalidSettings(format!(
+                "a cell follows schedule {k}, but there are {} schedules",
+                self.schedules.len()
+            ))),
+            None => Ok(()),
+        }
+    }
+}
+
 /// Design cells lit by a directional light with their own intensity in time.
 pub struct LightRegion {
     pub cells: Vec<usize>,

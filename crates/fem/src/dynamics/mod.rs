@@ -23,7 +23,7 @@ use thiserror::Error;
 pub use alpha::GeneralisedAlpha;
 pub use inertia::Inertia;
 pub use integrator::{ContactSnapshot, Dynamics, DynamicsSnapshot, Motion, StepReport};
-pub use light::{DirectionalLight, FixedLight, LightField, LightRegion};
+pub use light::{DirectionalLight, FixedLight, LightField, LightRegion, RegionSchedules};
 pub use schedule::{LoadSchedule, RampHoldRamp};
 pub use step::DynamicStep;
 
