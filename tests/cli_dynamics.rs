@@ -13,10 +13,14 @@
 //!   factor (or the main one outside the regions) in every VTU frame (1e-12); unknown sets,
 //!   a cell in two regions and bad times exit 2 naming the field;
 //! - bad values exit 2 naming the field and its range; a failed run exits 1 naming its last
-//!   converged time, with its results written.
+//!   converged time, with its results written;
+//! - the shipped `designs/dynamics/jump.json` (loading 5 ms) leaves the floor: its lowest
+//!   point rises more than 0.5 mm above it (docs/results-dynamics.md gives 1.19 mm), far
+//!   above the gap tolerance 1e-7 mm, and only once the light is on; it lies on the floor
+//!   (min_gap within ±1e-7 mm of zero, to the contact's penetration) before.
 
 mod common;
-use common::{result, run, run_ok, s, Scratch};
+use common::{result, run, run_ok, s, shipped, Scratch};
 use serde_json::{json, Value};
 
 const G: f64 = 9810.0;
@@ -615,4 +619,28 @@ fn each_region_of_a_comb_is_lit_on_its_own_schedule() {
             && text.contains("its element sets are none"),
         "{text}"
     );
+}
+
+#[test]
+fn the_shipped_jumping_strip_leaves_the_floor() {
+    let dir = Scratch::new("dynamics-jump");
+    let out = dir.join("out");
+    run_ok(&[
+        "dynamics",
+        s(&shipped("dynamics/jump.json")),
+        "--out",
+        s(&out),
+    ]);
+    let (header, rows) = history(&out);
+    let (t, gap) = (column(&header, "time"), column(&header, "min_gap"));
+    let highest = rows
+        .iter()
+        .map(|r| r[gap])
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!(highest > 0.5, "the lowest point rose only {highest} mm");
+    let first_lift = rows.iter().find(|r| r[gap] > 1e-7).map(|r| r[t]).unwrap();
+    assert!(first_lift > 0.0, "lifted at {first_lift} s");
+    for r in rows.iter().take_while(|r| r[t] < first_lift) {
+        assert!(r[gap].abs() <= 1e-7, "t = {}: gap {}", r[t], r[gap]);
+    }
 }
