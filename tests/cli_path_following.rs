@@ -90,6 +90,56 @@ fn bad_path_following_settings_exit_2_naming_the_field() {
     );
 }
 
+/// Path following is refused, not ignored, where the solve is by load or time stepping: an
+/// optimised illumination, a thermal design, a dynamics design, and `sweep`.
+#[test]
+fn path_following_where_it_does_not_apply_exits_2() {
+    let dir = Scratch::new("not-applied");
+    let cases = [
+        (
+            "optimised",
+            arc_length(Design::shipped("pinch.json")),
+            "an optimised illumination",
+        ),
+        (
+            "thermal",
+            arc_length(Design::shipped("thermal-strip.json")),
+            "a thermal design",
+        ),
+        (
+            "dynamics",
+            arc_length(Design::shipped("dynamics/jump.json")),
+            "a dynamics design",
+        ),
+    ];
+    for (tag, design, words) in cases {
+        let file = dir.design(&format!("{tag}.json"), &design);
+        let (code, said) = run(&["check", s(&file)]);
+        assert_eq!(code, 2, "{tag}: {said}");
+        assert!(
+            said.contains(&format!("{tag}.json"))
+                && said.contains("solver.path_following")
+                && said.contains(words),
+            "{tag}: {said}"
+        );
+    }
+    let file = dir.design("sweep.json", &arc_length(Design::shipped("strip-arc.json")));
+    let (code, said) = run(&[
+        "sweep",
+        s(&file),
+        "--field",
+        "actuation.strain_parallel",
+        "--values=-0.01,-0.02",
+        "--out",
+        s(&dir.join("sweep")),
+    ]);
+    assert_eq!(code, 2, "{said}");
+    assert!(
+        said.contains("sweep.json") && said.contains("solver.path_following"),
+        "{said}"
+    );
+}
+
 #[test]
 fn a_trace_out_of_steps_exits_1_with_its_last_load_factor() {
     let dir = Scratch::new("short");

@@ -123,6 +123,14 @@ pub fn run(a: SweepArgs) -> Result<(), CommandError> {
     let text = design::read_text(path)?;
     let base = design::parse_design(&text, path)?;
     let values = values(&a)?;
+    if base.solver.path_following.is_some() {
+        return Err(CommandError::bad_field(
+            path,
+            "solver.path_following",
+            "a sweep solves each point by load stepping: remove path_following to sweep this \
+             design",
+        ));
+    }
     if base.thermal.as_ref().is_some_and(|t| t.transient.is_some()) {
         return Err(CommandError::bad_field(
             path,

@@ -509,7 +509,8 @@ fn validate_rest(c: &Checker, d: &Design, h_e: f64) -> Check {
         );
     }
     c.fraction("solver.secant_window", s.secant_window, true)?;
-    path_following::path_following(c, s)
+    path_following::path_following(c, s)?;
+    path_following::path_following_applies(c, d, optimise)
 }
 
 impl Design {

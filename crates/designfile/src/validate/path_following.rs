@@ -1,7 +1,7 @@
 //! The checks of `solver.path_following` (docs/design-files.md, "solver (defaults)").
 
 use super::{Check, Checker};
-use crate::schema::{PathFollowing, Solver};
+use crate::schema::{Design, PathFollowing, Solver};
 
 pub(super) fn path_following(c: &Checker, s: &Solver) -> Check {
     let Some(PathFollowing::ArcLength {
@@ -34,4 +34,26 @@ pub(super) fn path_following(c: &Checker, s: &Solver) -> Check {
         );
     }
     c.fraction(&format!("{f}.min_length"), *min_length, false)
+}
+
+/// `solver.path_following` is taken by `simulate` of a light-driven design only: a design
+/// that is optimised, heated (`thermal`) or moved in time (`dynamics`) solves by load
+/// stepping or time stepping, so the field is refused there rather than ignored.
+pub(super) fn path_following_applies(c: &Checker, d: &Design, optimise: bool) -> Check {
+    if d.solver.path_following.is_none() {
+        return Ok(());
+    }
+    let other = if optimise {
+        "an optimised illumination (optimise solves by load stepping)"
+    } else if d.thermal.is_some() {
+        "a thermal design (its shell is solved by load stepping)"
+    } else if d.dynamics.is_some() {
+        "a dynamics design (it is stepped in time)"
+    } else {
+        return Ok(());
+    };
+    c.fail(
+        "solver.path_following",
+        format!("is not offered for {other}: remove it, or simulate a light-driven design"),
+    )
 }
