@@ -17,6 +17,7 @@ mod describe;
 pub mod director;
 pub mod dynamics;
 pub mod error;
+mod fields;
 mod format;
 mod geometry;
 mod kinds;

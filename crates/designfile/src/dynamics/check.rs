@@ -6,51 +6,11 @@
 
 use std::path::Path;
 
-use crate::error::DesignError;
+use crate::fields::{Check, Fields};
 use crate::format::num;
-use crate::schema::{Design, Illumination, Vec3};
+use crate::schema::{Design, Illumination};
 
 use super::{DynamicsSection, Floor, LightSchedule, RegionSchedule, MAX_FRAMES};
-
-type Check = Result<(), DesignError>;
-
-struct Fields<'a> {
-    file: &'a Path,
-}
-
-impl Fields<'_> {
-    fn fail(&self, field: &str, msg: impl Into<String>) -> Check {
-        Err(DesignError::Invalid {
-            file: self.file.to_path_buf(),
-            field: field.to_string(),
-            msg: msg.into(),
-        })
-    }
-
-    /// `v` finite and `ok(v)`, else "must be `range` (got v)".
-    fn range(&self, field: &str, v: f64, range: &str, ok: impl Fn(f64) -> bool) -> Check {
-        if v.is_finite() && ok(v) {
-            Ok(())
-        } else {
-            self.fail(field, format!("must be {range} (got {})", num(v)))
-        }
-    }
-
-    fn positive(&self, field: &str, v: f64) -> Check {
-        self.range(field, v, "> 0", |v| v > 0.0)
-    }
-
-    fn nonnegative(&self, field: &str, v: f64) -> Check {
-        self.range(field, v, ">= 0", |v| v >= 0.0)
-    }
-
-    fn vector(&self, field: &str, v: &Vec3) -> Check {
-        for (k, c) in v.iter().enumerate() {
-            self.range(&format!("{field}[{k}]"), *c, "finite", |_| true)?;
-        }
-        Ok(())
-    }
-}
 
 /// The `dynamics` section of `d`, if it has one, is in range and fits the rest of the design.
 pub(crate) fn check(d: &Design, file: &Path) -> Check {

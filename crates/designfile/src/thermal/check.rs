@@ -7,50 +7,12 @@
 
 use std::path::Path;
 
-use crate::error::DesignError;
+use crate::fields::{Check, Fields};
 use crate::format::num;
 use crate::schema::{Design, Illumination, Objective};
 
 use super::{Order, Stretch, Thermal, ThermalDirector, ThicknessProfile};
 use lce_fem::thermal::MAX_THICKNESS_POINTS;
-
-type Check = Result<(), DesignError>;
-
-struct Fields<'a> {
-    file: &'a Path,
-}
-
-impl Fields<'_> {
-    fn fail(&self, field: &str, msg: impl Into<String>) -> Check {
-        Err(DesignError::Invalid {
-            file: self.file.to_path_buf(),
-            field: field.to_string(),
-            msg: msg.into(),
-        })
-    }
-
-    /// `v` finite and `ok(v)`, else "must be `range` (got v)".
-    fn range(&self, field: &str, v: f64, range: &str, ok: impl Fn(f64) -> bool) -> Check {
-        if v.is_finite() && ok(v) {
-            Ok(())
-        } else {
-            self.fail(field, format!("must be {range} (got {})", num(v)))
-        }
-    }
-
-    fn positive(&self, field: &str, v: f64) -> Check {
-        self.range(field, v, "> 0", |v| v > 0.0)
-    }
-
-    fn nonnegative(&self, field: &str, v: f64) -> Check {
-        self.range(field, v, ">= 0", |v| v >= 0.0)
-    }
-
-    /// An absolute temperature (K): finite and > 0.
-    fn temperature(&self, field: &str, v: f64) -> Check {
-        self.range(field, v, "> 0 K (an absolute temperature)", |v| v > 0.0)
-    }
-}
 
 /// The `actuation` and `thermal` sections of `d` agree (exactly one of them), and the
 /// `thermal` section's values lie in their ranges.
