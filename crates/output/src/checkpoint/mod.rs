@@ -146,26 +146,48 @@ pub fn write(
     path: Option<&PathProgress>,
 ) -> Result<(), CheckpointError> {
     let record = Record::new(design_path.display().to_string(), design_text, state, path);
-    let mut v = serde_json::to_value(&record).map_err(CheckpointError::Encode)?;
+    write_with_checksum(&dir.join(FILE), &record)
+}
+
+/// Write `record` to `file` atomically as a JSON object with its `checksum` field added
+/// (the checkpoint of an optimisation or of a dynamic run).
+pub(crate) fn write_with_checksum(
+    file: &Path,
+    record: &impl serde::Serialize,
+) -> Result<(), CheckpointError> {
+    let mut v = serde_json::to_value(record).map_err(CheckpointError::Encode)?;
     let checksum = checksum_of(&v).map_err(CheckpointError::Encode)?;
     if let Value::Object(m) = &mut v {
         m.insert("checksum".to_string(), Value::String(checksum));
     }
     let text = serde_json::to_string(&v).map_err(CheckpointError::Encode)?;
-    atomic::write_atomic(&dir.join(FILE), text.as_bytes()).map_err(CheckpointError::Write)
+    atomic::write_atomic(file, text.as_bytes()).map_err(CheckpointError::Write)
+}
+
+/// The JSON object of the checkpoint file `path`; an unreadable file, invalid JSON or a
+/// value that is no object is an error that names it.
+pub(crate) fn read_object(path: &Path) -> Result<Value, CheckpointError> {
+    let text = std::fs::read_to_string(path).map_err(|source| CheckpointError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let v: Value = serde_json::from_str(&text).map_err(|source| CheckpointError::Json {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    if v.is_object() {
+        Ok(v)
+    } else {
+        Err(CheckpointError::NotACheckpoint {
+            path: path.to_path_buf(),
+        })
+    }
 }
 
 /// Read DIR/checkpoint.json; a damaged or incomplete file is an error that names it.
 pub fn read(dir: &Path) -> Result<Checkpoint, CheckpointError> {
     let path = dir.join(FILE);
-    let text = std::fs::read_to_string(&path).map_err(|source| CheckpointError::Read {
-        path: path.clone(),
-        source,
-    })?;
-    let mut v: Value = serde_json::from_str(&text).map_err(|source| CheckpointError::Json {
-        path: path.clone(),
-        source,
-    })?;
+    let mut v = read_object(&path)?;
     let Some(fields) = v.as_object_mut() else {
         return Err(CheckpointError::NotACheckpoint { path });
     };

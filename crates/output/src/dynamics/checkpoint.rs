@@ -16,8 +16,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use super::{Counters, HistoryRow};
-use crate::atomic;
-use crate::checkpoint::{checksum_of, CheckpointError, Damage};
+use crate::checkpoint::{checksum_of, read_object, write_with_checksum, CheckpointError, Damage};
 use crate::nullable;
 
 /// The file name in the run folder.
@@ -283,27 +282,14 @@ pub fn write(dir: &Path, c: &DynamicsCheckpoint) -> Result<(), CheckpointError> 
         counters: c.counters,
         snapshot: SnapshotRecord::of(&c.snapshot),
     };
-    let mut v = serde_json::to_value(&record).map_err(CheckpointError::Encode)?;
-    let checksum = checksum_of(&v).map_err(CheckpointError::Encode)?;
-    if let Value::Object(m) = &mut v {
-        m.insert("checksum".to_string(), Value::String(checksum));
-    }
-    let text = serde_json::to_string(&v).map_err(CheckpointError::Encode)?;
-    atomic::write_atomic(&dir.join(FILE), text.as_bytes()).map_err(CheckpointError::Write)
+    write_with_checksum(&dir.join(FILE), &record)
 }
 
 /// Read DIR/dynamics-checkpoint.json; a missing, damaged or incomplete file, or one whose
 /// checksum does not match, is an error that names it.
 pub fn read(dir: &Path) -> Result<DynamicsCheckpoint, CheckpointError> {
     let path = dir.join(FILE);
-    let text = std::fs::read_to_string(&path).map_err(|source| CheckpointError::Read {
-        path: path.clone(),
-        source,
-    })?;
-    let mut v: Value = serde_json::from_str(&text).map_err(|source| CheckpointError::Json {
-        path: path.clone(),
-        source,
-    })?;
+    let mut v = read_object(&path)?;
     let Some(fields) = v.as_object_mut() else {
         return Err(CheckpointError::NotACheckpoint { path });
     };
