@@ -60,7 +60,17 @@ pub(crate) fn resolve(mut design: Design, file: &Path) -> Result<Design, DesignE
     if !design.geometry.is_structured() {
         crate::points::on_mesh(&design, file)?;
     }
-    if let Some(path) = &design.actuation.director_file {
+    // the director per element of the light's actuation or of the thermal section (a
+    // validated design gives at most one of them)
+    let director_file = match (&design.actuation.director_file, &design.thermal) {
+        (Some(path), _) => Some((path.clone(), "actuation.director_file")),
+        (None, Some(t)) => t
+            .director_file
+            .clone()
+            .map(|path| (path, "thermal.director_file")),
+        (None, None) => None,
+    };
+    if let Some((path, field)) = director_file {
         let invalid = |field: &str, msg: String| DesignError::Invalid {
             file: file.to_path_buf(),
             field: field.into(),
@@ -72,31 +82,7 @@ pub(crate) fn resolve(mut design: Design, file: &Path) -> Result<Design, DesignE
         let resolved = file.parent().unwrap_or(Path::new("")).join(path);
         let directors = crate::director::read_director_csv(&resolved, &mesh).map_err(|e| {
             invalid(
-                "actuation.director_file",
-                format!(
-                    "cannot use the director file (paths are relative to the design's folder): {e}"
-                ),
-            )
-        })?;
-        design.actuation.cell_directors.0 = Some(std::sync::Arc::new(directors));
-    }
-    if let Some(path) = design
-        .thermal
-        .as_ref()
-        .and_then(|t| t.director_file.clone())
-    {
-        let invalid = |field: &str, msg: String| DesignError::Invalid {
-            file: file.to_path_buf(),
-            field: field.into(),
-            msg,
-        };
-        let mesh = design
-            .shell_mesh()
-            .map_err(|msg| invalid("geometry", msg))?;
-        let resolved = file.parent().unwrap_or(Path::new("")).join(&path);
-        let directors = crate::director::read_director_csv(&resolved, &mesh).map_err(|e| {
-            invalid(
-                "thermal.director_file",
+                field,
                 format!(
                     "cannot use the director file (paths are relative to the design's folder): {e}"
                 ),
