@@ -11,7 +11,7 @@
 //! - bad values of the new fields exit with status 2 naming the file and the field.
 
 mod common;
-use common::{floats, result, run, run_ok, s, Design, Scratch};
+use common::{floats, rejected_by, result, run_ok, s, Design, Scratch};
 use serde_json::json;
 
 /// Q(T) of the Landau–de Gennes law from T_ni = 360.15 K, T_s = 356.2 K, Q_ni = 0.14
@@ -146,16 +146,7 @@ fn a_region_restricted_in_x_and_a_held_element_set() {
 /// `design` simulated: status 2 naming the file and each of `words`, nothing
 /// written.
 fn rejected(tag: &str, design: Design, words: &[&str]) {
-    let dir = Scratch::new(tag);
-    let file = dir.design("design.json", &design);
-    let out = dir.join("out");
-    let (code, text) = run(&["simulate", s(&file), "--out", s(&out)]);
-    assert_eq!(code, 2, "{tag}: {text}");
-    assert!(text.contains(s(&file)), "{tag}: {text}");
-    for w in words {
-        assert!(text.contains(w), "{tag}: no '{w}' in {text}");
-    }
-    assert!(!out.exists(), "{tag}: bad input wrote {}", out.display());
+    rejected_by(tag, &["simulate"], &design, words);
 }
 
 #[test]

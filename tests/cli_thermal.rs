@@ -10,7 +10,7 @@
 //!   before anything is solved or written.
 
 mod common;
-use common::{floats, result, run, run_ok, s, shipped, Design, Scratch};
+use common::{floats, rejected_by, result, run, run_ok, s, shipped, Design, Scratch};
 use serde_json::json;
 
 /// Q(T) = (B + √(B² − 4A₀C(T − T_s)))/(2C) with C = 1, B = 3Q_ni/2, A₀ = Q_ni²/(2(T_ni −
@@ -137,16 +137,8 @@ fn the_honeycomb_arm_bends_toward_its_lit_side() {
 /// The shipped thermal strip with `edit` applied, simulated: exit status 2 with a message
 /// naming the file and each of `words`.
 fn rejected(tag: &str, edit: impl FnOnce(Design) -> Design, words: &[&str]) {
-    let dir = Scratch::new(tag);
-    let file = dir.design("design.json", &edit(Design::shipped("thermal-strip.json")));
-    let out = dir.join("out");
-    let (code, text) = run(&["simulate", s(&file), "--out", s(&out)]);
-    assert_eq!(code, 2, "{tag}: {text}");
-    assert!(text.contains(s(&file)), "{tag}: {text}");
-    for w in words {
-        assert!(text.contains(w), "{tag}: no '{w}' in {text}");
-    }
-    assert!(!out.exists(), "{tag}: bad input wrote {}", out.display());
+    let design = edit(Design::shipped("thermal-strip.json"));
+    rejected_by(tag, &["simulate"], &design, words);
 }
 
 #[test]

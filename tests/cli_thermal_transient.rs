@@ -9,7 +9,7 @@
 //! at every output time (the shell is solved quasi-statically there).
 
 mod common;
-use common::{result, run, run_ok, s, Design, Scratch};
+use common::{rejected_by, result, run, run_ok, s, Design, Scratch};
 use serde_json::json;
 
 /// ρ (kg/m³), c (J/(kg K)), h (m), h_c (W/(m² K)), αI (W/m²) and T∞ (K) of the strip.
@@ -124,21 +124,8 @@ fn the_uniform_strip_heats_at_the_schemes_own_rate_and_order() {
 
 /// The strip with `edit` applied to its transient design: exit 2 naming `words`.
 fn rejected(tag: &str, command: &[&str], edit: impl FnOnce(Design) -> Design, words: &[&str]) {
-    let dir = Scratch::new(tag);
-    let file = dir.design(
-        "design.json",
-        &edit(transient(10.0, 10, 2, "backward_euler")),
-    );
-    let out = dir.join("out");
-    let mut args: Vec<&str> = command.to_vec();
-    args.extend([s(&file), "--out", s(&out)]);
-    let (code, text) = run(&args);
-    assert_eq!(code, 2, "{tag}: {text}");
-    assert!(text.contains(s(&file)), "{tag}: {text}");
-    for w in words {
-        assert!(text.contains(w), "{tag}: no '{w}' in {text}");
-    }
-    assert!(!out.exists(), "{tag}: bad input wrote {}", out.display());
+    let design = edit(transient(10.0, 10, 2, "backward_euler"));
+    rejected_by(tag, command, &design, words);
 }
 
 #[test]

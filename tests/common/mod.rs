@@ -132,3 +132,21 @@ pub fn history_without_seconds(p: &Path) -> String {
     }
     out
 }
+
+/// `lce-design COMMAND design.json --out out` of `design`, written to the scratch folder
+/// `tag`: exit status 2 with a message naming the file and each of `words`, and nothing
+/// written.
+pub fn rejected_by(tag: &str, command: &[&str], design: &Design, words: &[&str]) {
+    let dir = Scratch::new(tag);
+    let file = dir.design("design.json", design);
+    let out = dir.join("out");
+    let mut args: Vec<&str> = command.to_vec();
+    args.extend([s(&file), "--out", s(&out)]);
+    let (code, text) = run(&args);
+    assert_eq!(code, 2, "{tag}: {text}");
+    assert!(text.contains(s(&file)), "{tag}: {text}");
+    for w in words {
+        assert!(text.contains(w), "{tag}: no '{w}' in {text}");
+    }
+    assert!(!out.exists(), "{tag}: bad input wrote {}", out.display());
+}
