@@ -277,14 +277,10 @@ fn solve_design(
     Ok((row, eq))
 }
 
-/// sweep.csv and, with at least one point, sweep.png.
-fn write_sweep(dir: &Path, table: &SweepTable) -> Result<(), CommandError> {
-    write_atomic(&dir.join("sweep.csv"), table.csv().as_bytes()).context("writing sweep.csv")?;
-    if table.rows.is_empty() {
-        return Ok(());
-    }
-    let values: Vec<f64> = table.rows.iter().map(|r| r.value).collect();
-    let mut panels: Vec<SweepPanel> = table
+/// One panel per probe of `table`: its displacement components against the rows' values
+/// (the sweep's values, or the times of a transient history).
+pub(crate) fn probe_panels(table: &SweepTable) -> Vec<SweepPanel> {
+    table
         .probes
         .iter()
         .enumerate()
@@ -299,7 +295,17 @@ fn write_sweep(dir: &Path, table: &SweepTable) -> Result<(), CommandError> {
                 })
                 .collect(),
         })
-        .collect();
+        .collect()
+}
+
+/// sweep.csv and, with at least one point, sweep.png.
+fn write_sweep(dir: &Path, table: &SweepTable) -> Result<(), CommandError> {
+    write_atomic(&dir.join("sweep.csv"), table.csv().as_bytes()).context("writing sweep.csv")?;
+    if table.rows.is_empty() {
+        return Ok(());
+    }
+    let values: Vec<f64> = table.rows.iter().map(|r| r.value).collect();
+    let mut panels = probe_panels(table);
     if let Some((p, q)) = &table.angle {
         panels.push(SweepPanel {
             title: format!("turn of {p} to {q} (deg)"),

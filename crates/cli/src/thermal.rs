@@ -78,16 +78,30 @@ pub fn simulate(
         fem_s: Some(fem_s),
         ..Timing::default()
     };
+    finish_simulate(d, &route, &temperatures, &eq, timing, fields, dir)
+}
+
+/// The files of a thermal `simulate` at the equilibrium `eq` (result.json, shape.vtu,
+/// temperature.png, the pattern) and its outcome: exit 1 for a failed solve.
+pub(crate) fn finish_simulate(
+    d: &Design,
+    route: &Route,
+    temperatures: &Temperatures,
+    eq: &Equilibrium,
+    timing: Timing,
+    fields: ThermalFields,
+    dir: &Path,
+) -> Result<(), CommandError> {
     let result = ShapeResult::new(
         d,
         &route.built,
         &route.levels,
-        &eq,
+        eq,
         "simulate",
         timing,
         fields,
     );
-    write_thermal_outputs(&result, &route, &temperatures, &eq, dir).context("writing results")?;
+    write_thermal_outputs(&result, route, temperatures, eq, dir).context("writing results")?;
     output::write_pattern(
         &route.built.model.mesh,
         &route.levels,

@@ -14,14 +14,12 @@ use lce_designfile::thermal::Transient;
 use lce_designfile::Design;
 use lce_fem::solver::{Equilibrium, SolveStatus, Start};
 use lce_output::atomic::write_atomic;
-use lce_output::result::{ShapeResult, Timing};
+use lce_output::result::Timing;
 use lce_output::thermal::{SweepRow, SweepTable, ThermalFields, TransientSummary};
 use lce_pictures::SweepPanel;
 
 use crate::error::CommandError;
-use crate::output;
-use crate::render::plan_view;
-use crate::thermal::{route_error, write_thermal_outputs};
+use crate::thermal::{finish_simulate, route_error};
 
 /// The history of the thermal design `d` (read from `path`) under `transient` with the heat
 /// capacity `heat_capacity` = ρc (J/(m³ K)), into `dir`.
@@ -122,24 +120,7 @@ pub fn simulate(
         total_s: Some(t0.elapsed().as_secs_f64()),
         ..Timing::default()
     };
-    let result = ShapeResult::new(
-        d,
-        &route.built,
-        &route.levels,
-        &eq,
-        "simulate",
-        timing,
-        fields,
-    );
-    write_thermal_outputs(&result, route, &temperatures, &eq, dir).context("writing results")?;
-    output::write_pattern(
-        &route.built.model.mesh,
-        &route.levels,
-        plan_view(&d.geometry),
-        dir,
-    )
-    .context("writing the pattern")?;
-    crate::simulate::report_status(&eq.status, dir)
+    finish_simulate(d, route, &temperatures, &eq, timing, fields, dir)
 }
 
 /// transient.csv and transient.png: per output time the probes, the temperatures and the
@@ -169,19 +150,7 @@ fn write_history(dir: &Path, table: &SweepTable) -> Result<(), CommandError> {
             ("min".into(), t(|s| s.min)),
         ],
     }];
-    for (i, name) in table.probes.iter().enumerate() {
-        panels.push(SweepPanel {
-            title: format!("probe {name}: displacement"),
-            curves: ["ux", "uy", "uz"]
-                .iter()
-                .enumerate()
-                .map(|(c, label)| {
-                    let col = table.rows.iter().map(|r| r.displacements[i][c]).collect();
-                    (label.to_string(), col)
-                })
-                .collect(),
-        });
-    }
+    panels.extend(crate::sweep::probe_panels(table));
     lce_pictures::sweep_png(&dir.join("transient.png"), "time (s)", &times, &panels)
         .context("writing transient.png")?;
     Ok(())
